@@ -1,0 +1,7 @@
+# Finds the Debian 12 packages avln builds against (see install-deps.sh).
+find_package(Boost 1.74 REQUIRED COMPONENTS graph)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(simdjson REQUIRED)
+find_package(fmt REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(CLI11 REQUIRED)

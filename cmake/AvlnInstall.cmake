@@ -1,0 +1,11 @@
+# Package config so that a consumer project can find_package(avln) and link avln::graph.
+include(CMakePackageConfigHelpers)
+set(AVLN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/avln)
+install(EXPORT avlnTargets NAMESPACE avln:: DESTINATION ${AVLN_CMAKE_DIR})
+configure_package_config_file(cmake/avlnConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/avlnConfig.cmake INSTALL_DESTINATION ${AVLN_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/avlnConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/avlnConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/avlnConfigVersion.cmake
+        DESTINATION ${AVLN_CMAKE_DIR})

@@ -1,0 +1,1 @@
+avln_add_library(evaluation DEPENDS avln::graph PRIVATE_DEPENDS avln_internal ZLIB::ZLIB)

@@ -1,0 +1,43 @@
+// All-pairs shortest distances and next hops of one scan: Dijkstra from every source.
+// Usage: avln::graph::ShortestPaths sp(scan); double d = sp.distance(u, goal); auto p = sp.path(u, goal);
+//
+// The single source of truth for the teacher and the evaluator. Distances are source-rooted
+// (d(u, v) comes from the Dijkstra run started at u), as networkx computes them, so they agree with
+// the Python values to the last bits or within 1e-13. Unreachable pairs, and any pair involving an
+// isolated viewpoint, have distance +infinity and next hop kNoVertex.
+#pragma once
+
+#include <avln/graph/scan.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace avln::graph {
+
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+class ShortestPaths {
+ public:
+  explicit ShortestPaths(const Scan& scan);
+
+  std::size_t size() const noexcept { return n_; }
+  double distance(VertexId from, VertexId to) const { return dist_[index(from, to)]; }
+  // Second vertex of the shortest path from -> to; `to` itself when from == to; kNoVertex if unreachable.
+  VertexId next_hop(VertexId from, VertexId to) const;
+  // The shortest path, both ends included ([from] when from == to). Throws graph::Error if unreachable.
+  std::vector<VertexId> path(VertexId from, VertexId to) const;
+  // Row of distances from one source (n entries).
+  const double* distances_from(VertexId from) const { return &dist_[index(from, 0)]; }
+
+ private:
+  std::size_t index(VertexId from, VertexId to) const;
+
+  const Scan* scan_;
+  std::size_t n_;
+  std::vector<double> dist_;
+  std::vector<VertexId> next_;  // first hop of the tree rooted at the source
+  std::vector<VertexId> pred_;  // predecessor in the tree rooted at the source
+};
+
+}  // namespace avln::graph

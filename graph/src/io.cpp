@@ -1,0 +1,99 @@
+#include <avln/graph/error.hpp>
+#include <avln/graph/io.hpp>
+
+#include <zlib.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace avln::graph {
+namespace {
+
+std::string gunzip(const std::string& data, const std::string& source) {
+  z_stream zs{};
+  if (inflateInit2(&zs, 15 + 32) != Z_OK) throw Error(source, "", "cannot initialise gzip decoder");
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  zs.avail_in = static_cast<uInt>(data.size());
+  std::string out;
+  char buffer[1 << 16];
+  int rc = Z_OK;
+  while (rc == Z_OK) {
+    zs.next_out = reinterpret_cast<Bytef*>(buffer);
+    zs.avail_out = sizeof(buffer);
+    rc = inflate(&zs, Z_NO_FLUSH);
+    if (rc == Z_OK || rc == Z_STREAM_END) out.append(buffer, sizeof(buffer) - zs.avail_out);
+    if (rc == Z_BUF_ERROR && zs.avail_in == 0) break;
+  }
+  inflateEnd(&zs);
+  if (rc != Z_STREAM_END) throw Error(source, "", "corrupt or truncated gzip data");
+  return out;
+}
+
+std::string gzip(std::string_view data, const std::string& source) {
+  z_stream zs{};
+  if (deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw Error(source, "", "cannot initialise gzip encoder");
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  zs.avail_in = static_cast<uInt>(data.size());
+  std::string out;
+  char buffer[1 << 16];
+  int rc = Z_OK;
+  do {
+    zs.next_out = reinterpret_cast<Bytef*>(buffer);
+    zs.avail_out = sizeof(buffer);
+    rc = deflate(&zs, Z_FINISH);
+    out.append(buffer, sizeof(buffer) - zs.avail_out);
+  } while (rc == Z_OK);
+  deflateEnd(&zs);
+  if (rc != Z_STREAM_END) throw Error(source, "", "gzip compression failed");
+  return out;
+}
+
+bool ends_with_gz(const std::filesystem::path& path) { return path.extension() == ".gz"; }
+
+}  // namespace
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path.string(), "", std::string("cannot open file: ") + std::strerror(errno));
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  std::string data = std::move(buffer).str();
+  if (data.size() >= 2 && static_cast<unsigned char>(data[0]) == 0x1f &&
+      static_cast<unsigned char>(data[1]) == 0x8b)
+    return gunzip(data, path.string());
+  return data;
+}
+
+void write_text_file_atomic(const std::filesystem::path& path, std::string_view content) {
+  std::string compressed;
+  if (ends_with_gz(path)) {
+    compressed = gzip(content, path.string());
+    content = compressed;
+  }
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  std::random_device rd;
+  std::filesystem::path tmp = path;
+  tmp += ".tmp" + std::to_string(rd());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(path.string(), "", std::string("cannot write file: ") + std::strerror(errno));
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(tmp);
+      throw Error(path.string(), "", "write failed");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw Error(path.string(), "", "cannot rename temporary file: " + ec.message());
+  }
+}
+
+}  // namespace avln::graph

@@ -1,0 +1,107 @@
+#include <avln/graph/error.hpp>
+#include <avln/graph/io.hpp>
+#include <avln/graph/scan_set.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace avln::graph {
+namespace {
+
+const std::string kSuffix = "_connectivity.json";
+
+// Runs job(i) for i in [0, count) on up to `threads` threads; rethrows the first exception.
+template <class Job>
+void parallel_for(std::size_t count, unsigned threads, Job job) {
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(count, 1)));
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < count; i = next++) {
+      try {
+        job(i);
+      } catch (...) {
+        std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace
+
+std::vector<std::string> list_scans(const std::filesystem::path& dir) {
+  if (!std::filesystem::is_directory(dir)) throw Error(dir.string(), "", "not a directory");
+  std::vector<std::string> names;
+  const auto list = dir / "scans.txt";
+  if (std::filesystem::exists(list)) {
+    std::istringstream in(read_text_file(list));
+    for (std::string line; std::getline(in, line);) {
+      while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+      if (!line.empty()) names.push_back(line);
+    }
+    return names;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string file = entry.path().filename().string();
+    if (file.size() > kSuffix.size() && file.ends_with(kSuffix))
+      names.push_back(file.substr(0, file.size() - kSuffix.size()));
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+ScanSet ScanSet::load(const std::filesystem::path& dir, const std::vector<std::string>& names, unsigned threads) {
+  std::vector<std::string> chosen = names.empty() ? list_scans(dir) : names;
+  if (chosen.empty()) throw Error(dir.string(), "", "no scans to load");
+  std::vector<Scan> scans;
+  scans.reserve(chosen.size());
+  for (const auto& name : chosen) {
+    const auto file = dir / (name + kSuffix);
+    if (!std::filesystem::exists(file)) throw Error(file.string(), "scan " + name, "connectivity file not found");
+    scans.push_back(Scan::load(file));
+  }
+  ScanSet set = from_scans(std::move(scans), threads);
+  set.dir_ = dir;
+  return set;
+}
+
+ScanSet ScanSet::from_scans(std::vector<Scan> scans, unsigned threads) {
+  ScanSet set;
+  set.scans_.resize(scans.size());
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j)
+      if (set.scans_[j].scan->name() == scans[i].name()) throw Error("", "scan " + scans[i].name(), "loaded twice");
+    set.scans_[i].scan = std::make_unique<Scan>(std::move(scans[i]));
+  }
+  parallel_for(set.scans_.size(), threads, [&](std::size_t i) {
+    set.scans_[i].paths = std::make_unique<ShortestPaths>(*set.scans_[i].scan);
+  });
+  return set;
+}
+
+std::size_t ScanSet::position(const std::string& name) const {
+  for (std::size_t i = 0; i < scans_.size(); ++i)
+    if (scans_[i].scan->name() == name) return i;
+  throw Error(dir_.string(), "scan " + name, "unknown scan");
+}
+
+bool ScanSet::contains(const std::string& name) const {
+  return std::any_of(scans_.begin(), scans_.end(), [&](const Entry& e) { return e.scan->name() == name; });
+}
+
+const Scan& ScanSet::scan(const std::string& name) const { return *scans_[position(name)].scan; }
+const ShortestPaths& ScanSet::paths(const std::string& name) const { return *scans_[position(name)].paths; }
+
+}  // namespace avln::graph

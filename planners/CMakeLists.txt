@@ -1,0 +1,1 @@
+avln_add_library(planners DEPENDS avln::graph PRIVATE_DEPENDS avln_internal)

@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(GoogleTest)
+
+# Where the real data lives: AVLN_DATA at test time, else ../shared/data beside the project.
+get_filename_component(AVLN_DEFAULT_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+add_library(avln_test_support STATIC support/test_data.cpp)
+target_include_directories(avln_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(avln_test_support PUBLIC AVLN_DEFAULT_DATA="${AVLN_DEFAULT_DATA}"
+                           AVLN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_link_libraries(avln_test_support PUBLIC avln::graph GTest::gtest rapidcheck_gtest)
+
+# avln_add_test_suite(<layer> <libs...>): one gtest executable per layer from tests/<layer>/*.cpp.
+function(avln_add_test_suite layer)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp")
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${layer}_tests ${sources})
+  target_compile_options(${layer}_tests PRIVATE ${AVLN_WARNINGS} -Wno-conversion)
+  target_link_libraries(${layer}_tests PRIVATE avln_test_support GTest::gtest_main rapidcheck_gtest avln_internal ${ARGN})
+  gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+endfunction()
+
+avln_add_test_suite(graph)
+avln_add_test_suite(evaluation avln::evaluation)
+avln_add_test_suite(planners avln::planners avln::evaluation)
+avln_add_test_suite(examples)
+
+if(AVLN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
