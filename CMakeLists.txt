@@ -25,9 +25,9 @@ include(cmake/AvlnTarget.cmake)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 add_subdirectory(graph)
-#add_subdirectory(evaluation)
-#add_subdirectory(planners)
-#add_subdirectory(examples)
+add_subdirectory(evaluation)
+add_subdirectory(planners)
+add_subdirectory(examples)
 
 if(AVLN_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,5 @@
+file(GLOB avln_cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(avln ${avln_cli_sources})
+target_compile_options(avln PRIVATE ${AVLN_WARNINGS})
+target_link_libraries(avln PRIVATE avln::graph avln::evaluation avln::planners avln_internal CLI11::CLI11)
+install(TARGETS avln RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,13 @@
+// The avln command-line program: each sub-command registers itself on the CLI11 app.
+// Usage: add_graph_command(app);  // in main.cpp, one call per command file
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace avln::cli {
+
+// Each lives in <name>_command.cpp. A command's callback throws avln::Error on bad input; main prints
+// the one-line message and exits 1.
+void add_graph_command(CLI::App& app);
+
+}  // namespace avln::cli

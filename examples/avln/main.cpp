@@ -1,0 +1,23 @@
+// avln: graph statistics, evaluation, baseline agents, synthetic worlds, route sampling.
+// Usage: avln --help
+#include <avln/graph/error.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"avln: vision-language navigation on navigation graphs"};
+  app.require_subcommand(1);
+  avln::cli::add_graph_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "avln: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,75 @@
+// A rendering-free model of MatterSim's discretized-view mode (640x480, 60 degree VFOV, restricted
+// navigation): heading/elevation snapping, the 36-view index, navigable locations with the field-of-
+// view test and sort, and makeAction. Reproduces the simulator's float32/double arithmetic.
+// Usage: avln::graph::DiscreteMotion sim(scan);
+//        auto s = sim.new_episode(scan.index(start), 4.767, 0.0);   // snapped to 270 degrees, view 21
+//        auto nav = sim.navigable(s);                                // nav[0] is the current viewpoint
+//        s = sim.make_action(s, 1, 0, 0);                             // move to the most central neighbour
+#pragma once
+
+#include <avln/graph/scan.hpp>
+
+#include <numbers>
+#include <vector>
+
+namespace avln::graph {
+
+inline constexpr double kHeadingStep = std::numbers::pi / 6;  // 30 degrees
+inline constexpr int kHeadingCount = 12;
+
+// fmod(heading, 2pi), adding 2pi while negative (MatterSim).
+double normalize_heading(double heading);
+// Heading snapped to the 30-degree grid: lround(h / 30deg) mod 12 steps.
+int heading_step(double heading);
+// Elevation row: 0 (down, e < -15 deg), 1 (horizon), 2 (up, e > 15 deg).
+int elevation_row(double elevation);
+// 12 * row + step.
+int view_index(double heading, double elevation);
+
+struct SimState {
+  VertexId viewpoint = kNoVertex;
+  double heading = 0;    // snapped, in [0, 2pi)
+  double elevation = 0;  // snapped: -pi/6, 0 or pi/6
+  int view_index = 12;
+  int step = 0;          // number of moves made
+
+  bool operator==(const SimState&) const = default;
+};
+
+struct NavigableLocation {
+  VertexId viewpoint = kNoVertex;
+  double rel_heading = 0;    // (-pi, pi], positive to the right
+  double rel_elevation = 0;
+  double rel_distance = 0;
+};
+
+class DiscreteMotion {
+ public:
+  struct Options {
+    int width = 640;
+    int height = 480;
+    double vfov = std::numbers::pi / 3;  // 60 degrees
+    bool restricted_navigation = true;
+  };
+
+  explicit DiscreteMotion(const Scan& scan);
+  DiscreteMotion(const Scan& scan, Options options);
+
+  const Scan& scan() const noexcept { return *scan_; }
+
+  // Throws graph::Error for an excluded or out-of-range viewpoint. NaN angles are an error too.
+  SimState new_episode(VertexId viewpoint, double heading, double elevation) const;
+  // The simulator's navigableLocations for this state: entry 0 is the current viewpoint, then the
+  // visible neighbours sorted by sqrt(rel_heading^2 + rel_elevation^2).
+  std::vector<NavigableLocation> navigable(const SimState& state) const;
+  // First moves to navigable(state)[index] (0 = stay), then applies sign(heading_delta) and
+  // sign(elevation_delta) 30-degree turns and snaps. Throws graph::Error for a bad index.
+  SimState make_action(const SimState& state, int index, double heading_delta, double elevation_delta) const;
+
+ private:
+  const Scan* scan_;
+  Options options_;
+  double cos_half_fov_;
+};
+
+}  // namespace avln::graph
