@@ -1,0 +1,284 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <avln/detail/json.hpp>
+#include <avln/graph/error.hpp>
+#include <avln/graph/object_observations.hpp>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <thread>
+
+namespace avln::graph {
+namespace {
+
+// One object of one viewpoint file: its distinct words and the area fraction of its box in each view.
+struct RawObject {
+  std::vector<std::string> words;
+  std::vector<std::pair<int, double>> views;  // (view, w*h / image area)
+};
+
+std::vector<std::string> split_words(std::string_view name) {
+  std::vector<std::string> words;
+  while (!name.empty()) {
+    const std::size_t cut = std::min(name.find('#'), name.size());
+    std::string word(name.substr(0, cut));
+    if (!word.empty() && std::find(words.begin(), words.end(), word) == words.end()) words.push_back(word);
+    name.remove_prefix(std::min(cut + 1, name.size()));
+  }
+  return words;
+}
+
+RawObject parse_object(simdjson::dom::element value, const std::string& file, const std::string& item) {
+  const auto obj = detail::object(value, file, item);
+  RawObject out;
+  const std::string name = detail::string(detail::field(obj, "name", file, item), file, item + ".name");
+  out.words = split_words(name);
+  if (out.words.empty()) detail::fail(file, item + ".name", "empty object name");
+  const auto views =
+      detail::array(detail::field(obj, "visible_pos", file, item), file, item + ".visible_pos");
+  const auto boxes = detail::array(detail::field(obj, "bbox2d", file, item), file, item + ".bbox2d");
+  if (views.size() != boxes.size())
+    detail::fail(file, item,
+                 fmt::format("visible_pos has {} views but bbox2d {} boxes", views.size(), boxes.size()));
+  std::size_t k = 0;
+  std::int64_t previous = -1;
+  auto box_it = boxes.begin();
+  for (simdjson::dom::element view_e : views) {
+    const std::string view_item = fmt::format("{}.visible_pos[{}]", item, k);
+    const std::int64_t view = detail::integer(view_e, file, view_item);
+    if (view < 0 || view >= kViewCount)
+      detail::fail(file, view_item, fmt::format("view {} outside 0..35", view));
+    if (view <= previous) detail::fail(file, view_item, "views not strictly ascending");
+    previous = view;
+    const std::string box_item = fmt::format("{}.bbox2d[{}]", item, k);
+    const auto box = detail::array(*box_it, file, box_item);
+    if (box.size() != 4)
+      detail::fail(file, box_item, fmt::format("box has {} numbers, expected 4", box.size()));
+    std::int64_t xywh[4];
+    std::size_t i = 0;
+    for (simdjson::dom::element n : box) xywh[i++] = detail::integer(n, file, box_item);
+    const auto [x, y, w, h] = xywh;
+    if (w <= 0 || h <= 0 || x < 0 || y < 0 || x + w > kBoxImageWidth || y + h > kBoxImageHeight)
+      detail::fail(file, box_item,
+                   fmt::format("box [{}, {}, {}, {}] outside the {}x{} image", x, y, w, h, kBoxImageWidth,
+                               kBoxImageHeight));
+    out.views.emplace_back(static_cast<int>(view),
+                           static_cast<double>(w * h) / (double(kBoxImageWidth) * double(kBoxImageHeight)));
+    ++box_it;
+    ++k;
+  }
+  return out;
+}
+
+std::vector<RawObject> parse_file(simdjson::dom::parser& parser, const std::filesystem::path& path,
+                                  const std::string& viewpoint) {
+  const std::string file = path.string();
+  simdjson::padded_string text;
+  if (simdjson::padded_string::load(file).get(text)) detail::fail(file, "", "cannot read file");
+  simdjson::dom::element root;
+  if (auto error = parser.parse(text).get(root))
+    detail::fail(file, "", std::string("not valid JSON (") + simdjson::error_message(error) + ")");
+  const auto top = detail::object(root, file, "");
+  if (top.size() != 1)
+    detail::fail(file, "", fmt::format("{} top-level keys, expected 1 (the viewpoint id)", top.size()));
+  const auto [key, objects] = *top.begin();
+  if (key != viewpoint)
+    detail::fail(file, fmt::format("viewpoint {}", key),
+                 fmt::format("top-level key does not match the file's viewpoint {}", viewpoint));
+  std::vector<RawObject> out;
+  const std::string where = "viewpoint " + viewpoint;
+  for (auto [id, value] : detail::object(objects, file, where))
+    out.push_back(parse_object(value, file, fmt::format("{} object {}", where, std::string_view(id))));
+  return out;
+}
+
+std::uint64_t fnv1a(std::string_view s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (char c : s) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::vector<std::string> count_vocabulary(const std::vector<std::vector<RawObject>>& parsed,
+                                          std::size_t min_count) {
+  std::map<std::string, std::size_t, std::less<>> counts;
+  for (const auto& objects : parsed)
+    for (const RawObject& object : objects)
+      for (const std::string& word : object.words) ++counts[word];
+  std::vector<std::pair<std::string, std::size_t>> kept;
+  for (auto& [word, count] : counts)
+    if (count >= min_count) kept.emplace_back(word, count);
+  std::stable_sort(kept.begin(), kept.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::vector<std::string> out;
+  out.reserve(kept.size());
+  for (auto& entry : kept) out.push_back(std::move(entry.first));
+  return out;
+}
+
+template <class F>
+void parallel_for(std::size_t n, unsigned threads, F&& body) {
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(n, 1)));
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::size_t failed_at = n;
+  std::exception_ptr failure;
+  auto work = [&] {
+    simdjson::dom::parser parser;
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        body(parser, i);
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (i < failed_at) {  // report the first bad file in listing order, whatever the thread timing
+          failed_at = i;
+          failure = std::current_exception();
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace
+
+ObjectObservations ObjectObservations::load(const std::filesystem::path& dir, const ScanSet& scans,
+                                            const ObjectEncoding& encoding) {
+  ObjectObservations out;
+  out.dir_ = dir;
+  const std::string dir_name = dir.string();
+  struct Row {
+    const Scan* scan;
+    VertexId vertex;
+  };
+  std::vector<Row> rows;
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    const Scan& scan = scans.scan_at(s);
+    for (VertexId v = 0; v < scan.size(); ++v) {
+      if (!scan.included(v)) continue;
+      out.rows_.emplace(scan.name() + "_" + scan.viewpoint_id(v), rows.size());
+      rows.push_back({&scan, v});
+    }
+  }
+
+  std::error_code ec;
+  std::filesystem::directory_iterator listing(dir, ec);
+  if (ec) throw Error(dir_name, "", "cannot list folder (" + ec.message() + ")");
+  std::vector<std::filesystem::path> files(rows.size());
+  for (const auto& entry : listing) {
+    const std::filesystem::path& path = entry.path();
+    if (path.extension() != ".json") continue;
+    const std::string stem = path.stem().string();
+    const std::size_t cut = stem.find('_');
+    if (cut == std::string::npos || !scans.contains(stem.substr(0, cut))) continue;
+    const auto found = out.rows_.find(stem);
+    if (found == out.rows_.end())
+      throw Error(path.string(), "viewpoint " + stem.substr(cut + 1),
+                  "not an included viewpoint of scan " + stem.substr(0, cut));
+    files[found->second] = path;
+  }
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    if (!files[r].empty()) continue;
+    if (!encoding.allow_missing)
+      throw Error(dir_name,
+                  fmt::format("scan {} viewpoint {}", rows[r].scan->name(),
+                              rows[r].scan->viewpoint_id(rows[r].vertex)),
+                  "no object annotation file");
+    ++out.missing_;
+  }
+
+  std::vector<std::vector<RawObject>> parsed(rows.size());
+  parallel_for(rows.size(), encoding.threads, [&](simdjson::dom::parser& parser, std::size_t r) {
+    if (!files[r].empty())
+      parsed[r] = parse_file(parser, files[r], rows[r].scan->viewpoint_id(rows[r].vertex));
+  });
+
+  std::unordered_map<std::string_view, std::uint32_t> dimension_of;
+  if (encoding.hash_dims > 0) {
+    out.dim_ = encoding.hash_dims;
+  } else {
+    out.vocabulary_ =
+        encoding.vocabulary.empty() ? count_vocabulary(parsed, encoding.min_count) : encoding.vocabulary;
+    for (std::size_t d = 0; d < out.vocabulary_.size(); ++d) {
+      if (!dimension_of.emplace(out.vocabulary_[d], static_cast<std::uint32_t>(d)).second)
+        throw Error("ObjectEncoding.vocabulary", "word '" + out.vocabulary_[d] + "'", "appears twice");
+    }
+    out.dim_ = out.vocabulary_.size();
+  }
+  auto dimension = [&](const std::string& word) -> std::int64_t {
+    if (encoding.hash_dims > 0) return static_cast<std::int64_t>(fnv1a(word) % encoding.hash_dims);
+    const auto found = dimension_of.find(word);
+    return found == dimension_of.end() ? std::int64_t{-1} : std::int64_t{found->second};
+  };
+
+  std::vector<double> row_values;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    std::map<std::uint32_t, double> values;  // position -> value, sorted
+    for (const RawObject& object : parsed[r]) {
+      for (const std::string& word : object.words) {
+        const std::int64_t d = dimension(word);
+        if (d < 0) continue;
+        for (const auto& [view, area] : object.views) {
+          double& value = values[static_cast<std::uint32_t>(static_cast<std::size_t>(view) * out.dim_ + d)];
+          value = encoding.weight == ObjectWeight::binary ? 1.0 : value + area;
+        }
+      }
+    }
+    auto it = values.begin();
+    while (it != values.end()) {  // normalise each view's run of entries
+      const std::size_t view = it->first / out.dim_;
+      auto end = it;
+      double l1 = 0, l2 = 0;
+      for (; end != values.end() && end->first / out.dim_ == view; ++end) {
+        l1 += std::fabs(end->second);
+        l2 += end->second * end->second;
+      }
+      const double scale = encoding.normalisation == Normalisation::l1   ? 1.0 / l1
+                           : encoding.normalisation == Normalisation::l2 ? 1.0 / std::sqrt(l2)
+                                                                         : 1.0;
+      for (; it != end; ++it) out.entries_.push_back({it->first, static_cast<float>(it->second * scale)});
+    }
+    out.row_offsets_.push_back(out.entries_.size());
+  }
+  return out;
+}
+
+std::size_t ObjectObservations::row(std::string_view scan, std::string_view viewpoint) const {
+  std::string key;
+  key.reserve(scan.size() + 1 + viewpoint.size());
+  key.append(scan).append("_").append(viewpoint);
+  const auto found = rows_.find(key);
+  if (found == rows_.end())
+    throw Error(dir_.string(), fmt::format("scan {} viewpoint {}", scan, viewpoint),
+                "no object observations");
+  return found->second;
+}
+
+bool ObjectObservations::has(std::string_view scan, std::string_view viewpoint) const {
+  std::string key;
+  key.append(scan).append("_").append(viewpoint);
+  return rows_.contains(key);
+}
+
+void ObjectObservations::copy_views(std::string_view scan, std::string_view viewpoint,
+                                    std::span<float> out) const {
+  const std::size_t r = row(scan, viewpoint);
+  if (out.size() != kViewCount * dim_)
+    throw Error(dir_.string(), fmt::format("scan {} viewpoint {}", scan, viewpoint),
+                fmt::format("output buffer has {} floats, expected {}", out.size(), kViewCount * dim_));
+  std::fill(out.begin(), out.end(), 0.0f);
+  for (std::size_t e = row_offsets_[r]; e < row_offsets_[r + 1]; ++e)
+    out[entries_[e].position] = entries_[e].value;
+}
+
+}  // namespace avln::graph
