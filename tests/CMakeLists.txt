@@ -5,11 +5,11 @@ include(GoogleTest)
 # Where the real data lives: AVLN_DATA at test time, else ../shared/data beside the project.
 get_filename_component(AVLN_DEFAULT_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
-add_library(avln_test_support STATIC support/test_data.cpp)
+add_library(avln_test_support STATIC support/test_data.cpp support/random_scan.cpp)
 target_include_directories(avln_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(avln_test_support PUBLIC AVLN_DEFAULT_DATA="${AVLN_DEFAULT_DATA}"
-                           AVLN_BINARY_DIR="${PROJECT_BINARY_DIR}")
-target_link_libraries(avln_test_support PUBLIC avln::graph GTest::gtest rapidcheck_gtest)
+                           AVLN_BINARY_DIR="${PROJECT_BINARY_DIR}" AVLN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(avln_test_support PUBLIC avln::graph GTest::gtest rapidcheck_gtest fmt::fmt)
 
 # avln_add_test_suite(<layer> <libs...>): one gtest executable per layer from tests/<layer>/*.cpp.
 function(avln_add_test_suite layer)
