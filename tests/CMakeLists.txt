@@ -31,3 +31,9 @@ avln_add_test_suite(examples)
 if(AVLN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# A separate project built against the install tree (find_package(avln), avln::graph).
+add_test(NAME install.consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
+set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)

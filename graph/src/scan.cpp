@@ -31,10 +31,10 @@ std::vector<std::uint8_t> bool_array(simdjson::dom::element e, std::size_t expec
     detail::fail(file, item, fmt::format("has {} entries, expected {} (one per viewpoint)", arr.size(), expected));
   std::vector<std::uint8_t> out;
   out.reserve(expected);
-  std::size_t k = 0;
   for (auto value : arr) {
-    out.push_back(detail::boolean(value, file, fmt::format("{}[{}]", item, k)) ? 1 : 0);
-    ++k;
+    bool flag = false;
+    if (value.get(flag)) detail::fail(file, fmt::format("{}[{}]", item, out.size()), "expected true or false");
+    out.push_back(flag ? 1 : 0);
   }
   return out;
 }
@@ -62,7 +62,8 @@ Scan Scan::parse(std::string_view json, std::string name, const std::string& sou
       detail::fail(source, item, fmt::format("pose has {} numbers, expected 16", pose.size()));
     std::size_t k = 0;
     for (auto value : pose) {
-      vp.pose[k] = detail::number(value, source, fmt::format("{}: pose[{}]", item, k));
+      if (!value.is_number() || !std::isfinite(vp.pose[k] = double(value)))
+        detail::number(value, source, fmt::format("{}: pose[{}]", item, k));  // throws the precise error
       ++k;
     }
     vp.included = detail::boolean(detail::field(obj, "included", source, item), source, item + ".included");

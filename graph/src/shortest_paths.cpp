@@ -9,19 +9,64 @@
 namespace avln::graph {
 namespace {
 
-// One Dijkstra run from `source` over the compressed adjacency. Like networkx, the heap is ordered
-// by (distance, insertion counter) and a vertex's predecessor changes only on a strictly shorter
-// distance, so ties resolve the way the Python reference resolves them.
+// One Dijkstra run from `source` over the compressed adjacency, with an indexed 4-ary heap keyed by
+// (distance, insertion counter). Like networkx, a vertex's predecessor changes only on a strictly
+// shorter distance and equal distances pop in insertion order, so ties resolve as in the Python
+// reference. networkx re-pushes a vertex on improvement with a fresh counter; decrease-key here
+// refreshes the counter the same way.
 struct DijkstraWorkspace {
-  struct Item {
+  struct Key {
     double dist;
     std::uint32_t counter;
-    VertexId vertex;
-    bool operator>(const Item& o) const { return dist != o.dist ? dist > o.dist : counter > o.counter; }
+    bool operator<(const Key& o) const { return dist != o.dist ? dist < o.dist : counter < o.counter; }
   };
-  std::vector<Item> heap;
-  std::vector<VertexId> order;
-  std::vector<std::uint8_t> settled;
+  std::vector<VertexId> heap;            // vertices
+  std::vector<std::uint32_t> position;   // index of a vertex in `heap`, kAbsent if not queued
+  std::vector<Key> key;
+  static constexpr std::uint32_t kAbsent = std::numeric_limits<std::uint32_t>::max();
+  static constexpr std::size_t kArity = 4;
+
+  void place(std::size_t i, VertexId v) {
+    heap[i] = v;
+    position[v] = static_cast<std::uint32_t>(i);
+  }
+  void sift_up(std::size_t i) {
+    const VertexId v = heap[i];
+    while (i > 0) {
+      const std::size_t parent = (i - 1) / kArity;
+      if (!(key[v] < key[heap[parent]])) break;
+      place(i, heap[parent]);
+      i = parent;
+    }
+    place(i, v);
+  }
+  void sift_down(std::size_t i) {
+    const VertexId v = heap[i];
+    const std::size_t size = heap.size();
+    while (true) {
+      const std::size_t first = i * kArity + 1;
+      if (first >= size) break;
+      std::size_t best = first;
+      const std::size_t last = std::min(first + kArity, size);
+      for (std::size_t c = first + 1; c < last; ++c)
+        if (key[heap[c]] < key[heap[best]]) best = c;
+      if (!(key[heap[best]] < key[v])) break;
+      place(i, heap[best]);
+      i = best;
+    }
+    place(i, v);
+  }
+  VertexId pop() {
+    const VertexId top = heap.front();
+    position[top] = kAbsent;
+    const VertexId last = heap.back();
+    heap.pop_back();
+    if (!heap.empty()) {
+      heap[0] = last;
+      sift_down(0);
+    }
+    return top;
+  }
 
   void run(const Scan& scan, VertexId source, double* dist, VertexId* next, VertexId* pred) {
     const std::size_t n = scan.size();
@@ -31,37 +76,34 @@ struct DijkstraWorkspace {
     std::fill(dist, dist + n, kInfinity);
     std::fill(next, next + n, kNoVertex);
     std::fill(pred, pred + n, kNoVertex);
-    settled.assign(n, 0);
-    order.clear();
+    position.assign(n, kAbsent);
+    key.resize(n);
     heap.clear();
     if (offsets[source + 1] == offsets[source]) return;  // isolated or excluded: not a graph node
     std::uint32_t counter = 0;
     dist[source] = 0;
-    heap.push_back({0.0, counter++, source});
-    const auto cmp = std::greater<Item>();
+    next[source] = source;
+    key[source] = {0.0, counter++};
+    heap.push_back(source);
+    position[source] = 0;
     while (!heap.empty()) {
-      std::pop_heap(heap.begin(), heap.end(), cmp);
-      const Item top = heap.back();
-      heap.pop_back();
-      if (settled[top.vertex]) continue;
-      settled[top.vertex] = 1;
-      order.push_back(top.vertex);
-      for (std::uint32_t e = offsets[top.vertex]; e < offsets[top.vertex + 1]; ++e) {
+      const VertexId u = pop();
+      const double du = dist[u];
+      for (std::uint32_t e = offsets[u]; e < offsets[u + 1]; ++e) {
         const VertexId v = adjacency[e];
-        if (settled[v]) continue;
-        const double candidate = top.dist + lengths[e];
-        if (candidate < dist[v]) {
+        const double candidate = du + lengths[e];
+        if (candidate < dist[v]) {  // settled vertices can never improve (non-negative weights)
           dist[v] = candidate;
-          pred[v] = top.vertex;
-          heap.push_back({candidate, counter++, v});
-          std::push_heap(heap.begin(), heap.end(), cmp);
+          pred[v] = u;
+          next[v] = u == source ? v : next[u];  // next[u] is final once u is popped
+          key[v] = {candidate, counter++};
+          if (position[v] == kAbsent) {
+            heap.push_back(v);
+            position[v] = static_cast<std::uint32_t>(heap.size() - 1);
+          }
+          sift_up(position[v]);
         }
       }
-    }
-    next[source] = source;
-    for (VertexId v : order) {
-      if (v == source) continue;
-      next[v] = pred[v] == source ? v : next[pred[v]];
     }
   }
 };
