@@ -5,7 +5,7 @@ include(GoogleTest)
 # Where the real data lives: AVLN_DATA at test time, else ../shared/data beside the project.
 get_filename_component(AVLN_DEFAULT_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
-add_library(avln_test_support STATIC support/test_data.cpp support/random_scan.cpp)
+add_library(avln_test_support STATIC support/test_data.cpp support/random_scan.cpp support/cli_runner.cpp)
 target_include_directories(avln_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(avln_test_support PUBLIC AVLN_DEFAULT_DATA="${AVLN_DEFAULT_DATA}"
                            AVLN_BINARY_DIR="${PROJECT_BINARY_DIR}" AVLN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -37,3 +37,6 @@ add_test(NAME install.consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)
+if(TARGET examples_tests)
+  add_dependencies(examples_tests avln)
+endif()
