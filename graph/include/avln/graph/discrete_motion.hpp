@@ -8,20 +8,22 @@
 #pragma once
 
 #include <avln/graph/scan.hpp>
-
 #include <numbers>
 #include <vector>
 
 namespace avln::graph {
 
-inline constexpr double kHeadingStep = std::numbers::pi / 6;  // 30 degrees
 inline constexpr int kHeadingCount = 12;
+// 30 degrees, computed as MatterSim does (M_PI * 2.0 / headingCount).
+inline constexpr double kHeadingStep = std::numbers::pi * 2.0 / kHeadingCount;
+// 30 degrees (MatterSim's elevationIncrement, M_PI / 6.0).
+inline constexpr double kElevationStep = std::numbers::pi / 6.0;
 
-// fmod(heading, 2pi), adding 2pi while negative (MatterSim).
+// fmod(heading, 2pi), adding 2pi while negative (MatterSim). Throws graph::Error for NaN or infinity.
 double normalize_heading(double heading);
-// Heading snapped to the 30-degree grid: lround(h / 30deg) mod 12 steps.
+// Heading snapped to the 30-degree grid: lround(normalized h / 30deg), 12 becoming 0.
 int heading_step(double heading);
-// Elevation row: 0 (down, e < -15 deg), 1 (horizon), 2 (up, e > 15 deg).
+// Elevation row: 0 (down, e < -15 deg), 1 (horizon), 2 (up, e > 15 deg). Throws graph::Error for NaN.
 int elevation_row(double elevation);
 // 12 * row + step.
 int view_index(double heading, double elevation);
@@ -31,7 +33,7 @@ struct SimState {
   double heading = 0;    // snapped, in [0, 2pi)
   double elevation = 0;  // snapped: -pi/6, 0 or pi/6
   int view_index = 12;
-  int step = 0;          // number of moves made
+  int step = 0;  // number of makeAction calls since new_episode (MatterSim's state.step)
 
   bool operator==(const SimState&) const = default;
 };
@@ -39,8 +41,11 @@ struct SimState {
 struct NavigableLocation {
   VertexId viewpoint = kNoVertex;
   double rel_heading = 0;    // (-pi, pi], positive to the right
-  double rel_elevation = 0;
-  double rel_distance = 0;
+  double rel_elevation = 0;  // atan2(dz, |dxy|) minus the camera elevation
+  double rel_distance = 0;   // metres (float32 length)
+
+  // MatterSim's sort key: sqrt(rel_heading^2 + rel_elevation^2).
+  double angular_distance() const;
 };
 
 class DiscreteMotion {
@@ -53,20 +58,25 @@ class DiscreteMotion {
   };
 
   explicit DiscreteMotion(const Scan& scan);
+  // Throws graph::Error for a non-positive size or a vfov outside (0, pi).
   DiscreteMotion(const Scan& scan, Options options);
 
   const Scan& scan() const noexcept { return *scan_; }
+  const Options& options() const noexcept { return options_; }
 
   // Throws graph::Error for an excluded or out-of-range viewpoint. NaN angles are an error too.
   SimState new_episode(VertexId viewpoint, double heading, double elevation) const;
   // The simulator's navigableLocations for this state: entry 0 is the current viewpoint, then the
-  // visible neighbours sorted by sqrt(rel_heading^2 + rel_elevation^2).
+  // visible neighbours sorted by sqrt(rel_heading^2 + rel_elevation^2). Neighbours with no horizontal
+  // offset are never navigable.
   std::vector<NavigableLocation> navigable(const SimState& state) const;
   // First moves to navigable(state)[index] (0 = stay), then applies sign(heading_delta) and
-  // sign(elevation_delta) 30-degree turns and snaps. Throws graph::Error for a bad index.
+  // sign(elevation_delta) 30-degree turns and snaps. Throws graph::Error for a bad index or NaN delta.
   SimState make_action(const SimState& state, int index, double heading_delta, double elevation_delta) const;
 
  private:
+  void check_state(const SimState& state) const;
+
   const Scan* scan_;
   Options options_;
   double cos_half_fov_;

@@ -1,0 +1,56 @@
+// The R2R baseline agents of MP tasks/R2R/agent.py on the discrete motion model: stop, shortest path
+// (the MP teacher's primitives) and a seeded random walker, plus a batch runner in episode order.
+// Usage: auto results = avln::planners::run_baseline(avln::planners::BaselineKind::shortest, scans, episodes,
+// 1);
+//
+// Every agent starts at the episode's start viewpoint with the dataset heading (snapped) and elevation
+// 0, and records (viewpoint, heading, elevation) first and after every primitive except the final stop.
+#pragma once
+
+#include <avln/graph/dataset.hpp>
+#include <avln/graph/discrete_motion.hpp>
+#include <avln/graph/scan_set.hpp>
+#include <avln/graph/trajectory.hpp>
+#include <cstdint>
+#include <random>
+#include <string_view>
+#include <vector>
+
+namespace avln::planners {
+
+enum class BaselineKind { stop, shortest, random };
+
+// "stop", "shortest" or "random"; throws planners::Error otherwise.
+BaselineKind parse_baseline_kind(std::string_view name);
+std::string_view to_string(BaselineKind kind);
+
+// The start pose only.
+graph::Trajectory run_stop_agent(const graph::DiscreteMotion& sim, graph::VertexId start, double heading);
+// MP ShortestAgent: Teacher::mp_action until it says stop. Throws planners::Error when the goal is
+// unreachable or the teacher does not reach it within a bounded number of primitives.
+graph::Trajectory run_shortest_agent(const graph::DiscreteMotion& sim, const graph::ShortestPaths& paths,
+                                     graph::VertexId start, double heading, graph::VertexId goal);
+
+// MP RandomAgent with its own generator: per episode a counter uniform in [-11, 0]; then for up to 30
+// primitives: stop once the counter reaches 5; turn right (+30 deg) while it is negative (counting);
+// else move to navigable index 1 (counting), or turn right without counting when nothing is navigable.
+class RandomAgent {
+ public:
+  explicit RandomAgent(std::uint64_t seed) : rng_(seed) {}
+  graph::Trajectory run(const graph::DiscreteMotion& sim, graph::VertexId start, double heading);
+
+  static constexpr int kMaxPrimitives = 30;
+  static constexpr int kMaxMoves = 5;
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+// Runs one agent over `episodes` in order (the random agent draws from one generator seeded with
+// `seed`, episode after episode). Throws graph::Error / planners::Error naming the scan, episode or
+// viewpoint on bad input.
+std::vector<graph::EpisodeResult> run_baseline(BaselineKind kind, const graph::ScanSet& scans,
+                                               const std::vector<graph::Episode>& episodes,
+                                               std::uint64_t seed);
+
+}  // namespace avln::planners
