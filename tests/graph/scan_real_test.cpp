@@ -1,23 +1,23 @@
 // The 90 real scans: counts of r2r-conventions section 1.3 and Appendix A.
-#include <avln/graph/error.hpp>
-#include <avln/graph/graph_stats.hpp>
-
 #include <gtest/gtest.h>
 
+#include <avln/graph/error.hpp>
+#include <avln/graph/graph_stats.hpp>
 #include <cmath>
 
 #include "test_data.hpp"
 
 namespace {
 
-using avln::graph::compute_stats;
 using avln::graph::combine_stats;
+using avln::graph::compute_stats;
 using avln::graph::GraphStats;
 
 GraphStats total_stats() {
   const auto& scans = avln::test::real_scans();
   std::vector<GraphStats> per_scan;
-  for (std::size_t i = 0; i < scans.size(); ++i) per_scan.push_back(compute_stats(scans.scan_at(i), scans.paths_at(i)));
+  for (std::size_t i = 0; i < scans.size(); ++i)
+    per_scan.push_back(compute_stats(scans.scan_at(i), scans.paths_at(i)));
   return combine_stats(per_scan);
 }
 
@@ -33,8 +33,8 @@ TEST(RealScans, TotalsMatchConventions) {
   EXPECT_EQ(t.components, 90u);
   EXPECT_EQ(t.isolated, 8u);
   const std::map<std::size_t, std::size_t> histogram{{1, 501}, {2, 1934}, {3, 2302}, {4, 2119}, {5, 1499},
-                                                     {6, 991},  {7, 552},  {8, 342},  {9, 169},  {10, 72},
-                                                     {11, 44},  {12, 23},  {13, 11}};
+                                                     {6, 991}, {7, 552},  {8, 342},  {9, 169},  {10, 72},
+                                                     {11, 44}, {12, 23},  {13, 11}};
   EXPECT_EQ(t.degree_histogram, histogram);
   EXPECT_NEAR(t.mean_degree(), 4.07, 0.005);
   EXPECT_NEAR(t.edge_lengths.front(), 0.000175, 5e-7);
@@ -54,7 +54,7 @@ TEST(RealScans, PerScanCountsOfAppendixA) {
     const char* name;
     std::size_t json, included, nodes, edges;
   };
-  const Row rows[] = {{"17DRP5sb8fy", 48, 44, 44, 83},   {"29hnd4uzFmX", 143, 102, 102, 256},
+  const Row rows[] = {{"17DRP5sb8fy", 48, 44, 44, 83},     {"29hnd4uzFmX", 143, 102, 102, 256},
                       {"B6ByNegPMKs", 349, 348, 345, 592}, {"gZ6f7yhEvPG", 8, 8, 8, 14},
                       {"vyrNrziPKCB", 342, 337, 337, 737}, {"YmJkqBEsHnH", 11, 11, 11, 12},
                       {"SN83YJsR3w2", 266, 266, 265, 496}, {"JF19kD82Mey", 50, 50, 49, 89}};
