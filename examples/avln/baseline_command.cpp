@@ -1,0 +1,46 @@
+// `avln baseline`: runs the stop, shortest-path or random agent over an R2R-format file and writes an
+// official-format results file.
+#include <avln/evaluation/results.hpp>
+#include <avln/graph/dataset.hpp>
+#include <avln/planners/baseline_agents.hpp>
+
+#include <cstdio>
+#include <memory>
+
+#include "commands.hpp"
+
+namespace avln::cli {
+namespace {
+
+struct BaselineOptions {
+  std::string agent = "shortest";
+  std::string connectivity;
+  std::string episodes;
+  std::string out;
+  std::uint64_t seed = 1;
+};
+
+void run_baseline_command(const BaselineOptions& o) {
+  const auto kind = planners::parse_baseline_kind(o.agent);
+  const auto dataset = graph::Dataset::load(o.episodes);
+  const auto scans = graph::ScanSet::load(o.connectivity, dataset.scans());
+  dataset.validate(scans);
+  const auto results = planners::run_baseline(kind, scans, dataset.episodes(), o.seed);
+  evaluation::write_results(o.out, results);
+  std::printf("%s agent: %zu trajectories written to %s\n", o.agent.c_str(), results.size(), o.out.c_str());
+}
+
+}  // namespace
+
+void add_baseline_command(CLI::App& app) {
+  auto options = std::make_shared<BaselineOptions>();
+  auto* cmd = app.add_subcommand("baseline", "run a baseline agent (stop, shortest, random) on an R2R file");
+  cmd->add_option("--agent", options->agent, "stop | shortest | random")->required();
+  cmd->add_option("--connectivity", options->connectivity, "folder of <scan>_connectivity.json files")->required();
+  cmd->add_option("--episodes", options->episodes, "R2R-format file")->required();
+  cmd->add_option("--out", options->out, "results file to write (.gz compresses)")->required();
+  cmd->add_option("--seed", options->seed, "seed of the random agent");
+  cmd->callback([options] { run_baseline_command(*options); });
+}
+
+}  // namespace avln::cli
