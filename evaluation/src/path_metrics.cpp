@@ -1,0 +1,80 @@
+#include <avln/evaluation/error.hpp>
+#include <avln/evaluation/path_metrics.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace avln::evaluation {
+namespace {
+
+void require_nonempty(std::span<const graph::VertexId> reference, std::span<const graph::VertexId> query) {
+  if (reference.empty() || query.empty()) throw Error("", "path metrics", "reference and query must not be empty");
+}
+
+}  // namespace
+
+std::vector<graph::VertexId> remove_repeats(std::span<const graph::VertexId> query) {
+  std::vector<graph::VertexId> out;
+  out.reserve(query.size());
+  for (graph::VertexId v : query) {
+    if (out.empty() || out.back() != v) out.push_back(v);
+  }
+  return out;
+}
+
+double dtw(const graph::ShortestPaths& paths, std::span<const graph::VertexId> reference,
+           std::span<const graph::VertexId> query) {
+  require_nonempty(reference, query);
+  const std::size_t m = reference.size();
+  std::vector<double> previous(m + 1, graph::kInfinity);
+  std::vector<double> current(m + 1, graph::kInfinity);
+  previous[0] = 0.0;
+  for (graph::VertexId q : query) {
+    const double* row = paths.distances_from(q);
+    current[0] = graph::kInfinity;
+    for (std::size_t j = 1; j <= m; ++j) {
+      const double best = std::min({previous[j], current[j - 1], previous[j - 1]});
+      current[j] = row[reference[j - 1]] + best;
+    }
+    std::swap(previous, current);
+  }
+  return previous[m];
+}
+
+double ndtw(const graph::ShortestPaths& paths, std::span<const graph::VertexId> reference,
+            std::span<const graph::VertexId> query, double threshold) {
+  return std::exp(-dtw(paths, reference, query) / (static_cast<double>(reference.size()) * threshold));
+}
+
+double sdtw(const graph::ShortestPaths& paths, std::span<const graph::VertexId> reference,
+            std::span<const graph::VertexId> query, double threshold) {
+  const double value = ndtw(paths, reference, query, threshold);
+  return paths.distance(query.back(), reference.back()) <= threshold ? value : 0.0;
+}
+
+double path_length(const graph::ShortestPaths& paths, std::span<const graph::VertexId> path) {
+  double length = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    if (path[k] != path[k - 1]) length += paths.distance(path[k - 1], path[k]);
+  }
+  return length;
+}
+
+double cls(const graph::ShortestPaths& paths, std::span<const graph::VertexId> reference,
+           std::span<const graph::VertexId> query, double threshold) {
+  require_nonempty(reference, query);
+  double coverage = 0.0;
+  for (graph::VertexId r : reference) {
+    const double* row = paths.distances_from(r);
+    double nearest = graph::kInfinity;
+    for (graph::VertexId q : query) nearest = std::min(nearest, row[q]);
+    coverage += std::exp(-nearest / threshold);
+  }
+  coverage /= static_cast<double>(reference.size());
+  const double expected = coverage * path_length(paths, reference);
+  const double denominator = expected + std::fabs(expected - path_length(paths, query));
+  const double length_score = denominator == 0.0 ? 1.0 : expected / denominator;
+  return coverage * length_score;
+}
+
+}  // namespace avln::evaluation

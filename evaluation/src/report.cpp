@@ -1,0 +1,49 @@
+#include <avln/detail/json.hpp>
+#include <avln/evaluation/report.hpp>
+#include <avln/graph/io.hpp>
+
+namespace avln::evaluation {
+
+std::string per_item_to_json(const std::vector<EpisodeMetrics>& episodes) {
+  detail::JsonWriter w;
+  w.raw("[");
+  for (std::size_t i = 0; i < episodes.size(); ++i) {
+    const auto& e = episodes[i];
+    w.raw(i ? ",\n{\n" : "\n{\n").key("instr_id").str(e.instr_id);
+    w.raw(",\n").key("ne").num(e.ne).raw(",\n").key("oe").num(e.oe);
+    w.raw(",\n").key("tl").num(e.tl).raw(",\n").key("sp").num(e.sp);
+    w.raw(",\n").key("steps").num(e.steps).raw(",\n").key("ndtw").num(e.ndtw);
+    w.raw(",\n").key("cls").num(e.cls).raw("\n}");
+  }
+  w.raw("\n]");
+  return w.take();
+}
+
+std::string summary_to_json(const Summary& s) {
+  detail::JsonWriter w;
+  w.raw("{\n ").key("num_scored").num(s.num_scored);
+  const std::pair<const char*, double> fields[] = {{"success_rate", s.success_rate},
+                                                   {"oracle_success_rate", s.oracle_success_rate},
+                                                   {"nav_error", s.nav_error},
+                                                   {"oracle_error", s.oracle_error},
+                                                   {"length", s.length},
+                                                   {"steps", s.steps},
+                                                   {"spl", s.spl},
+                                                   {"ndtw", s.ndtw},
+                                                   {"sdtw", s.sdtw},
+                                                   {"cls", s.cls},
+                                                   {"shortest_path_length_mean", s.shortest_path_length_mean}};
+  for (const auto& [name, value] : fields) w.raw(",\n ").key(name).num(value);
+  w.raw("\n}");
+  return w.take();
+}
+
+void write_per_item(const std::filesystem::path& file, const std::vector<EpisodeMetrics>& episodes) {
+  graph::write_text_file_atomic(file, per_item_to_json(episodes));
+}
+
+void write_summary(const std::filesystem::path& file, const Summary& summary) {
+  graph::write_text_file_atomic(file, summary_to_json(summary));
+}
+
+}  // namespace avln::evaluation
