@@ -1,6 +1,5 @@
 #include <avln/graph/float16.hpp>
 #include <bit>
-#include <cmath>
 
 namespace avln::graph {
 
@@ -27,17 +26,19 @@ std::uint16_t float_to_half(float value) {
   return static_cast<std::uint16_t>(out | (sign >> 16));
 }
 
+// After F. Giesen's half_to_float (public domain): shift into place, rebias, fix up the two edge binades.
 float half_to_float(std::uint16_t half) {
-  const std::uint32_t sign = static_cast<std::uint32_t>(half & 0x8000u) << 16;
-  const std::uint32_t exponent = (half >> 10) & 0x1fu;
-  const std::uint32_t mantissa = half & 0x3ffu;
-  if (exponent == 0) {
-    const float magnitude = std::ldexp(static_cast<float>(mantissa), -24);  // zero or subnormal, exact
-    return sign ? -magnitude : magnitude;
+  constexpr std::uint32_t kShiftedExponent = 0x7c00u << 13;
+  std::uint32_t bits = (half & 0x7fffu) << 13;
+  const std::uint32_t exponent = bits & kShiftedExponent;
+  bits += (127u - 15u) << 23;
+  if (exponent == kShiftedExponent) {
+    bits += (128u - 16u) << 23;  // infinity / NaN
+  } else if (exponent == 0) {    // zero / subnormal: renormalise through an exact float subtraction
+    bits += 1u << 23;
+    bits = std::bit_cast<std::uint32_t>(std::bit_cast<float>(bits) - std::bit_cast<float>(113u << 23));
   }
-  const std::uint32_t bits = exponent == 31 ? (sign | 0x7f800000u | (mantissa << 13))
-                                            : (sign | ((exponent + 112u) << 23) | (mantissa << 13));
-  return std::bit_cast<float>(bits);
+  return std::bit_cast<float>(bits | (static_cast<std::uint32_t>(half & 0x8000u) << 16));
 }
 
 }  // namespace avln::graph

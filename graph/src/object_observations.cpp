@@ -47,22 +47,27 @@ RawObject parse_object(simdjson::dom::element value, const std::string& file, co
   std::int64_t previous = -1;
   auto box_it = boxes.begin();
   for (simdjson::dom::element view_e : views) {
-    const std::string view_item = fmt::format("{}.visible_pos[{}]", item, k);
-    const std::int64_t view = detail::integer(view_e, file, view_item);
+    // Item names are formatted only on failure: this loop runs ~140,000 times over the real folder.
+    auto view_item = [&] { return fmt::format("{}.visible_pos[{}]", item, k); };
+    auto box_item = [&] { return fmt::format("{}.bbox2d[{}]", item, k); };
+    std::int64_t view = 0;
+    if (view_e.get(view)) detail::fail(file, view_item(), "expected an integer");
     if (view < 0 || view >= kViewCount)
-      detail::fail(file, view_item, fmt::format("view {} outside 0..35", view));
-    if (view <= previous) detail::fail(file, view_item, "views not strictly ascending");
+      detail::fail(file, view_item(), fmt::format("view {} outside 0..35", view));
+    if (view <= previous) detail::fail(file, view_item(), "views not strictly ascending");
     previous = view;
-    const std::string box_item = fmt::format("{}.bbox2d[{}]", item, k);
-    const auto box = detail::array(*box_it, file, box_item);
+    simdjson::dom::array box;
+    if ((*box_it).get(box)) detail::fail(file, box_item(), "expected a JSON array");
     if (box.size() != 4)
-      detail::fail(file, box_item, fmt::format("box has {} numbers, expected 4", box.size()));
+      detail::fail(file, box_item(), fmt::format("box has {} numbers, expected 4", box.size()));
     std::int64_t xywh[4];
     std::size_t i = 0;
-    for (simdjson::dom::element n : box) xywh[i++] = detail::integer(n, file, box_item);
+    for (simdjson::dom::element n : box) {
+      if (n.get(xywh[i++])) detail::fail(file, box_item(), "expected integers");
+    }
     const auto [x, y, w, h] = xywh;
     if (w <= 0 || h <= 0 || x < 0 || y < 0 || x + w > kBoxImageWidth || y + h > kBoxImageHeight)
-      detail::fail(file, box_item,
+      detail::fail(file, box_item(),
                    fmt::format("box [{}, {}, {}, {}] outside the {}x{} image", x, y, w, h, kBoxImageWidth,
                                kBoxImageHeight));
     out.views.emplace_back(static_cast<int>(view),
