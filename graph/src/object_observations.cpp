@@ -1,11 +1,16 @@
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <avln/detail/json.hpp>
 #include <avln/graph/error.hpp>
 #include <avln/graph/object_observations.hpp>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <map>
 #include <mutex>
@@ -78,13 +83,37 @@ RawObject parse_object(simdjson::dom::element value, const std::string& file, co
   return out;
 }
 
-std::vector<RawObject> parse_file(simdjson::dom::parser& parser, const std::filesystem::path& path,
-                                  const std::string& viewpoint) {
+// Reads a whole file into `buffer` (reused across files, with simdjson's padding): open, fstat, read,
+// close, the fewest system calls for 10,567 small files. Returns the file size.
+std::size_t read_padded(const std::string& file, std::vector<char>& buffer) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) detail::fail(file, "", fmt::format("cannot open file ({})", std::strerror(errno)));
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) {
+    ::close(fd);
+    detail::fail(file, "", "cannot stat file");
+  }
+  const auto size = static_cast<std::size_t>(info.st_size);
+  if (buffer.size() < size + simdjson::SIMDJSON_PADDING) buffer.resize(size + simdjson::SIMDJSON_PADDING);
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t got = ::read(fd, buffer.data() + done, size - done);
+    if (got <= 0) {
+      ::close(fd);
+      detail::fail(file, "", "read error");
+    }
+    done += static_cast<std::size_t>(got);
+  }
+  ::close(fd);
+  return size;
+}
+
+std::vector<RawObject> parse_file(simdjson::dom::parser& parser, std::vector<char>& buffer,
+                                  const std::filesystem::path& path, const std::string& viewpoint) {
   const std::string file = path.string();
-  simdjson::padded_string text;
-  if (simdjson::padded_string::load(file).get(text)) detail::fail(file, "", "cannot read file");
+  const std::size_t size = read_padded(file, buffer);
   simdjson::dom::element root;
-  if (auto error = parser.parse(text).get(root))
+  if (auto error = parser.parse(buffer.data(), size, false).get(root))
     detail::fail(file, "", std::string("not valid JSON (") + simdjson::error_message(error) + ")");
   const auto top = detail::object(root, file, "");
   if (top.size() != 1)
@@ -136,9 +165,10 @@ void parallel_for(std::size_t n, unsigned threads, F&& body) {
   std::exception_ptr failure;
   auto work = [&] {
     simdjson::dom::parser parser;
+    std::vector<char> buffer;
     for (std::size_t i = next++; i < n; i = next++) {
       try {
-        body(parser, i);
+        body(parser, buffer, i);
       } catch (...) {
         std::lock_guard lock(mutex);
         if (i < failed_at) {  // report the first bad file in listing order, whatever the thread timing
@@ -203,10 +233,12 @@ ObjectObservations ObjectObservations::load(const std::filesystem::path& dir, co
   }
 
   std::vector<std::vector<RawObject>> parsed(rows.size());
-  parallel_for(rows.size(), encoding.threads, [&](simdjson::dom::parser& parser, std::size_t r) {
-    if (!files[r].empty())
-      parsed[r] = parse_file(parser, files[r], rows[r].scan->viewpoint_id(rows[r].vertex));
-  });
+  parallel_for(rows.size(), encoding.threads,
+               [&](simdjson::dom::parser& parser, std::vector<char>& buffer, std::size_t r) {
+                 if (!files[r].empty())
+                   parsed[r] =
+                       parse_file(parser, buffer, files[r], rows[r].scan->viewpoint_id(rows[r].vertex));
+               });
 
   std::unordered_map<std::string_view, std::uint32_t> dimension_of;
   if (encoding.hash_dims > 0) {
