@@ -70,11 +70,15 @@ DiscreteMotion::DiscreteMotion(const Scan& scan, Options options) : scan_(&scan)
 }
 
 SimState DiscreteMotion::new_episode(VertexId viewpoint, double heading, double elevation) const {
-  const std::string item = viewpoint_item(*scan_, viewpoint);
-  if (viewpoint >= scan_->size()) throw Error(scan_->name(), item, "out of range");
-  if (!scan_->included(viewpoint)) throw Error(scan_->name(), item, "excluded viewpoint");
-  require_finite(heading, scan_->name(), item + " heading");
-  require_finite(elevation, scan_->name(), item + " elevation");
+  if (viewpoint >= scan_->size())
+    throw Error(scan_->name(), viewpoint_item(*scan_, viewpoint), "out of range");
+  if (!scan_->included(viewpoint))
+    throw Error(scan_->name(), viewpoint_item(*scan_, viewpoint), "excluded viewpoint");
+  if (!std::isfinite(heading) || !std::isfinite(elevation)) {
+    const std::string item = viewpoint_item(*scan_, viewpoint);
+    require_finite(heading, scan_->name(), item + " heading");
+    require_finite(elevation, scan_->name(), item + " elevation");
+  }
   SimState state;
   state.viewpoint = viewpoint;
   snap(state, heading, elevation);
@@ -124,14 +128,13 @@ std::vector<NavigableLocation> DiscreteMotion::navigable(const SimState& state) 
 SimState DiscreteMotion::make_action(const SimState& state, int index, double heading_delta,
                                      double elevation_delta) const {
   check_state(state);
-  const std::string item = viewpoint_item(*scan_, state.viewpoint);
   if (std::isnan(heading_delta) || std::isnan(elevation_delta))
-    throw Error(scan_->name(), item, "action angle is NaN");
+    throw Error(scan_->name(), viewpoint_item(*scan_, state.viewpoint), "action angle is NaN");
   SimState next = state;
   if (index != 0) {
     const auto nav = navigable(state);
     if (index < 0 || static_cast<std::size_t>(index) >= nav.size())
-      throw Error(scan_->name(), item,
+      throw Error(scan_->name(), viewpoint_item(*scan_, state.viewpoint),
                   fmt::format("invalid action index {} ({} navigable locations)", index, nav.size()));
     next.viewpoint = nav[static_cast<std::size_t>(index)].viewpoint;
   }

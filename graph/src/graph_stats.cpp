@@ -1,8 +1,6 @@
-#include <avln/graph/graph_stats.hpp>
-
-#include <boost/graph/connected_components.hpp>
-
 #include <algorithm>
+#include <avln/graph/graph_stats.hpp>
+#include <boost/graph/connected_components.hpp>
 #include <cmath>
 
 namespace avln::graph {

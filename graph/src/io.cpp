@@ -1,8 +1,7 @@
-#include <avln/graph/error.hpp>
-#include <avln/graph/io.hpp>
-
 #include <zlib.h>
 
+#include <avln/graph/error.hpp>
+#include <avln/graph/io.hpp>
 #include <cerrno>
 #include <cstring>
 #include <fstream>

@@ -72,13 +72,15 @@ std::vector<Candidate> panorama_candidates(const Scan& scan, VertexId v, int age
 }
 
 int closed_form_point_id(const Scan& scan, VertexId from, VertexId to) {
-  const std::string item = fmt::format("edge {} -> {}", from < scan.size() ? scan.viewpoint_id(from) : "?",
-                                       to < scan.size() ? scan.viewpoint_id(to) : "?");
+  const auto item = [&] {
+    return fmt::format("edge {} -> {}", from < scan.size() ? scan.viewpoint_id(from) : "?",
+                       to < scan.size() ? scan.viewpoint_id(to) : "?");
+  };
   if (from >= scan.size() || to >= scan.size() || !scan.adjacent(from, to))
-    throw Error(scan.name(), item, "not neighbours");
+    throw Error(scan.name(), item(), "not neighbours");
   const Eigen::Vector3f t = scan.position_f32(to) - scan.position_f32(from);
   const float xy = std::sqrt(t.x() * t.x() + t.y() * t.y());
-  if (xy == 0.0f) throw Error(scan.name(), item, "no horizontal offset");
+  if (xy == 0.0f) throw Error(scan.name(), item(), "no horizontal offset");
   double heading = std::atan2(static_cast<double>(t.x()), static_cast<double>(t.y()));
   if (heading < 0.0) heading += 2.0 * std::numbers::pi;
   const double elevation = std::atan2(static_cast<double>(t.z()), static_cast<double>(xy));

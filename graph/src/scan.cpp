@@ -1,8 +1,7 @@
+#include <algorithm>
 #include <avln/detail/json.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/graph/scan.hpp>
-
-#include <algorithm>
 #include <cmath>
 
 namespace avln::graph {
@@ -28,7 +27,8 @@ std::vector<std::uint8_t> bool_array(simdjson::dom::element e, std::size_t expec
                                      const std::string& item) {
   auto arr = detail::array(e, file, item);
   if (arr.size() != expected)
-    detail::fail(file, item, fmt::format("has {} entries, expected {} (one per viewpoint)", arr.size(), expected));
+    detail::fail(file, item,
+                 fmt::format("has {} entries, expected {} (one per viewpoint)", arr.size(), expected));
   std::vector<std::uint8_t> out;
   out.reserve(expected);
   std::size_t k = 0;

@@ -1,9 +1,8 @@
+#include <algorithm>
+#include <atomic>
 #include <avln/graph/error.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/graph/scan_set.hpp>
-
-#include <algorithm>
-#include <atomic>
 #include <exception>
 #include <mutex>
 #include <sstream>
@@ -62,14 +61,16 @@ std::vector<std::string> list_scans(const std::filesystem::path& dir) {
   return names;
 }
 
-ScanSet ScanSet::load(const std::filesystem::path& dir, const std::vector<std::string>& names, unsigned threads) {
+ScanSet ScanSet::load(const std::filesystem::path& dir, const std::vector<std::string>& names,
+                      unsigned threads) {
   std::vector<std::string> chosen = names.empty() ? list_scans(dir) : names;
   if (chosen.empty()) throw Error(dir.string(), "", "no scans to load");
   std::vector<Scan> scans;
   scans.reserve(chosen.size());
   for (const auto& name : chosen) {
     const auto file = dir / (name + kSuffix);
-    if (!std::filesystem::exists(file)) throw Error(file.string(), "scan " + name, "connectivity file not found");
+    if (!std::filesystem::exists(file))
+      throw Error(file.string(), "scan " + name, "connectivity file not found");
     scans.push_back(Scan::load(file));
   }
   ScanSet set = from_scans(std::move(scans), threads);
@@ -82,7 +83,8 @@ ScanSet ScanSet::from_scans(std::vector<Scan> scans, unsigned threads) {
   set.scans_.resize(scans.size());
   for (std::size_t i = 0; i < scans.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j)
-      if (set.scans_[j].scan->name() == scans[i].name()) throw Error("", "scan " + scans[i].name(), "loaded twice");
+      if (set.scans_[j].scan->name() == scans[i].name())
+        throw Error("", "scan " + scans[i].name(), "loaded twice");
     set.scans_[i].scan = std::make_unique<Scan>(std::move(scans[i]));
   }
   parallel_for(set.scans_.size(), threads, [&](std::size_t i) {

@@ -1,9 +1,8 @@
-#include <avln/graph/error.hpp>
-#include <avln/graph/shortest_paths.hpp>
-
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <avln/graph/error.hpp>
+#include <avln/graph/shortest_paths.hpp>
 #include <queue>
 
 namespace avln::graph {
