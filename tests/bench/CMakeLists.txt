@@ -6,6 +6,6 @@ foreach(source ${bench_sources})
   add_executable(${name} ${source})
   target_compile_options(${name} PRIVATE ${AVLN_WARNINGS})
   target_compile_definitions(${name} PRIVATE AVLN_DEFAULT_DATA="${AVLN_DEFAULT_DATA}")
-  target_link_libraries(${name} PRIVATE avln::graph avln::evaluation avln::planners avln_internal
+  target_link_libraries(${name} PRIVATE avln::graph avln::evaluation avln::planners avln_internal avln_test_support
                         benchmark::benchmark)
 endforeach()
