@@ -10,5 +10,6 @@ namespace avln::cli {
 // the one-line message and exits 1.
 void add_graph_command(CLI::App& app);
 void add_baseline_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
 
 }  // namespace avln::cli

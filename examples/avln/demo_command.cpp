@@ -1,0 +1,68 @@
+// `avln demo`: the main job. On a world folder in the real formats (by default the embedded
+// synthetic world, generated on first use), prints the graph statistics, runs the baseline agents on
+// the validation splits and prints their official metrics side by side.
+#include <avln/evaluation/comparison_table.hpp>
+#include <avln/evaluation/results.hpp>
+#include <avln/graph/dataset.hpp>
+#include <avln/graph/graph_stats.hpp>
+#include <avln/planners/baseline_agents.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "commands.hpp"
+
+namespace avln::cli {
+namespace {
+
+struct DemoOptions {
+  std::string out = "out/demo";
+  std::string world;
+  std::uint64_t seed = 1;
+};
+
+void print_world(const graph::ScanSet& scans) {
+  std::vector<graph::GraphStats> per_scan;
+  for (std::size_t i = 0; i < scans.size(); ++i) per_scan.push_back(graph::compute_stats(scans.scan_at(i), scans.paths_at(i)));
+  const auto t = graph::combine_stats(per_scan);
+  std::printf("world %s: %zu scans, %zu viewpoints, %zu edges, mean degree %.2f, median edge %.2f m\n",
+              scans.directory().string().c_str(), scans.size(), t.nodes, t.edges, t.mean_degree(),
+              t.edge_length_quantile(0.5));
+}
+
+void run_demo(const DemoOptions& o) {
+  const std::filesystem::path out = o.out;
+  const std::filesystem::path world = o.world.empty() ? out / "world" : std::filesystem::path(o.world);
+  const auto scans = graph::ScanSet::load(world / "connectivity");
+  print_world(scans);
+  std::vector<evaluation::ComparisonRow> rows;
+  for (const std::string split : {"val_seen", "val_unseen"}) {
+    const auto file = world / ("R2R_" + split + ".json");
+    if (!std::filesystem::exists(file)) continue;
+    const auto dataset = graph::Dataset::load(file);
+    dataset.validate(scans);
+    const evaluation::Evaluator evaluator(scans, dataset.episodes());
+    for (const auto kind : {planners::BaselineKind::stop, planners::BaselineKind::shortest, planners::BaselineKind::random}) {
+      const auto results = planners::run_baseline(kind, scans, dataset.episodes(), o.seed);
+      const std::string name(planners::to_string(kind));
+      evaluation::write_results(out / "results" / (name + "_" + split + ".json"), results);
+      rows.push_back({name, split, evaluator.evaluate(results, file.string()).summary});
+    }
+  }
+  std::fputs(evaluation::comparison_table(rows).c_str(), stdout);
+  std::printf("results in %s\n", (out / "results").string().c_str());
+}
+
+}  // namespace
+
+void add_demo_command(CLI::App& app) {
+  auto options = std::make_shared<DemoOptions>();
+  auto* cmd = app.add_subcommand("demo", "main job: baselines and evaluation on the embedded synthetic world");
+  cmd->add_option("--out", options->out, "output folder (world, results)");
+  cmd->add_option("--world", options->world, "use this world folder (connectivity/, R2R_*.json) instead");
+  cmd->add_option("--seed", options->seed, "seed of the random agent");
+  cmd->callback([options] { run_demo(*options); });
+}
+
+}  // namespace avln::cli
