@@ -5,7 +5,7 @@ include(GoogleTest)
 # Where the real data lives: AVLN_DATA at test time, else ../shared/data beside the project.
 get_filename_component(AVLN_DEFAULT_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
-add_library(avln_test_support STATIC support/test_data.cpp)
+add_library(avln_test_support STATIC support/test_data.cpp support/cli_runner.cpp)
 target_include_directories(avln_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(avln_test_support PUBLIC AVLN_DEFAULT_DATA="${AVLN_DEFAULT_DATA}"
                            AVLN_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -30,4 +30,8 @@ avln_add_test_suite(examples)
 
 if(AVLN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(TARGET examples_tests)
+  add_dependencies(examples_tests avln)
 endif()

@@ -1,0 +1,109 @@
+// `avln eval`: the official R2R evaluation (MP or EnvDrop id rules) of a results file, with nDTW/SDTW/CLS.
+#include <avln/detail/json.hpp>
+#include <avln/evaluation/error.hpp>
+#include <avln/evaluation/evaluator.hpp>
+#include <avln/evaluation/report.hpp>
+#include <avln/evaluation/results.hpp>
+#include <avln/graph/dataset.hpp>
+#include <avln/graph/scan_set.hpp>
+
+#include <cstdio>
+#include <memory>
+#include <unordered_set>
+
+#include "commands.hpp"
+
+namespace avln::cli {
+namespace {
+
+struct EvalOptions {
+  std::string connectivity;
+  std::vector<std::string> episodes;
+  std::string results;
+  std::string variant = "mp";
+  std::string per_item;
+  bool no_dedupe = false;
+  bool allow_jumps = false;
+  bool json = false;
+};
+
+void print_json(const evaluation::Summary& s) {
+  detail::JsonWriter w;
+  w.raw("{").key("success_rate").num(s.success_rate);
+  w.raw(", ").key("oracle_success_rate").num(s.oracle_success_rate);
+  w.raw(", ").key("nav_error").num(s.nav_error);
+  w.raw(", ").key("oracle_error").num(s.oracle_error);
+  w.raw(", ").key("length").num(s.length);
+  w.raw(", ").key("steps").num(s.steps);
+  w.raw(", ").key("spl").num(s.spl);
+  w.raw(", ").key("ndtw").num(s.ndtw);
+  w.raw(", ").key("sdtw").num(s.sdtw);
+  w.raw(", ").key("cls").num(s.cls);
+  w.raw(", ").key("num_scored").num(s.num_scored).raw("}\n");
+  std::fputs(w.out().c_str(), stdout);
+}
+
+void print_table(const evaluation::Summary& s, const EvalOptions& o) {
+  std::printf("%s: %zu episodes scored (%s rules%s)\n", o.results.c_str(), s.num_scored, o.variant.c_str(),
+              o.no_dedupe ? ", nDTW/CLS without de-duplication" : "");
+  const std::pair<const char*, double> rows[] = {
+      {"success rate (SR)", s.success_rate}, {"oracle success rate (OSR)", s.oracle_success_rate},
+      {"navigation error (NE, m)", s.nav_error}, {"oracle error (m)", s.oracle_error},
+      {"trajectory length (TL, m)", s.length}, {"steps", s.steps},
+      {"SPL", s.spl}, {"nDTW", s.ndtw},
+      {"SDTW", s.sdtw}, {"CLS", s.cls},
+      {"shortest path length (m)", s.shortest_path_length_mean}};
+  for (const auto& [name, value] : rows) std::printf("  %-28s %10.6f\n", name, value);
+}
+
+void run_eval(EvalOptions o) {
+  // `--episodes A B RESULTS`: the greedy --episodes list swallows the positional RESULTS.
+  if (o.results.empty() && o.episodes.size() >= 2) {
+    o.results = o.episodes.back();
+    o.episodes.pop_back();
+  }
+  if (o.results.empty()) throw evaluation::Error("", "RESULTS", "missing the results file argument");
+  std::vector<graph::Episode> episodes;
+  std::vector<std::string> scan_names;
+  std::unordered_set<std::string> seen;
+  for (const auto& file : o.episodes) {
+    const auto data = graph::Dataset::load(file);
+    for (const auto& name : data.scans()) {
+      if (seen.insert(name).second) scan_names.push_back(name);
+    }
+    episodes.insert(episodes.end(), data.episodes().begin(), data.episodes().end());
+  }
+  const auto scans = graph::ScanSet::load(o.connectivity, scan_names);
+  const evaluation::Evaluator evaluator(
+      scans, std::move(episodes),
+      {.variant = evaluation::parse_variant(o.variant), .dedupe = !o.no_dedupe, .allow_jumps = o.allow_jumps});
+  const auto out = evaluator.evaluate(evaluation::read_results(o.results), o.results);
+  for (const auto& warning : out.warnings) std::fprintf(stderr, "avln: warning: %s\n", warning.c_str());
+  if (!o.per_item.empty()) evaluation::write_per_item(o.per_item, out.episodes);
+  if (o.json) {
+    print_json(out.summary);
+  } else {
+    print_table(out.summary, o);
+  }
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  auto options = std::make_shared<EvalOptions>();
+  auto* cmd = app.add_subcommand("eval", "score a results file: SR, OSR, NE, TL, SPL, nDTW, SDTW, CLS");
+  cmd->add_option("--connectivity", options->connectivity, "folder of <scan>_connectivity.json files")->required();
+  cmd->add_option("--episodes", options->episodes, "R2R-format dataset file(s) with the ground truth")
+      ->required()
+      ->expected(1, -1);
+  cmd->add_option("results", options->results, "results JSON (.gz ok): list of {instr_id, trajectory} or dict");
+  cmd->add_option("--variant", options->variant, "id rules: mp (ids _0.._2, official) or envdrop (every instruction)")
+      ->check(CLI::IsMember({"mp", "envdrop"}));
+  cmd->add_option("--per-item", options->per_item, "write per-episode metrics (JSON list, .gz ok)");
+  cmd->add_flag("--no-dedupe", options->no_dedupe, "nDTW/CLS on every trajectory entry, repeats included");
+  cmd->add_flag("--allow-jumps", options->allow_jumps, "charge a non-adjacent move its geodesic length");
+  cmd->add_flag("--json", options->json, "print one JSON object instead of the table");
+  cmd->callback([options] { run_eval(*options); });
+}
+
+}  // namespace avln::cli
