@@ -1,1 +1,11 @@
-
+# One Google Benchmark executable per tests/bench/<name>_bench.cpp, linked with every avln library.
+find_package(benchmark REQUIRED)
+file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
+foreach(source ${bench_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE ${AVLN_WARNINGS})
+  target_compile_definitions(${name} PRIVATE AVLN_DEFAULT_DATA="${AVLN_DEFAULT_DATA}")
+  target_link_libraries(${name} PRIVATE avln::graph avln::evaluation avln::planners avln_internal
+                        benchmark::benchmark)
+endforeach()
