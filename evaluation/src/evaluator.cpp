@@ -1,10 +1,9 @@
-#include <avln/evaluation/error.hpp>
-#include <avln/evaluation/evaluator.hpp>
-#include <avln/evaluation/path_metrics.hpp>
-
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <avln/evaluation/error.hpp>
+#include <avln/evaluation/evaluator.hpp>
+#include <avln/evaluation/path_metrics.hpp>
 #include <cmath>
 #include <unordered_set>
 
@@ -28,9 +27,12 @@ std::string list_ids(const std::vector<std::string>& ids) {
 graph::VertexId resolve(const graph::Scan& scan, const std::string& viewpoint, const std::string& source,
                         const std::string& item, const std::string& where) {
   const auto v = scan.find(viewpoint);
-  if (!v) throw Error(source, item, fmt::format("{}: unknown viewpoint {} in scan {}", where, viewpoint, scan.name()));
+  if (!v)
+    throw Error(source, item,
+                fmt::format("{}: unknown viewpoint {} in scan {}", where, viewpoint, scan.name()));
   if (!scan.is_node(*v)) {
-    throw Error(source, item, fmt::format("{}: viewpoint {} is not a navigation graph node", where, viewpoint));
+    throw Error(source, item,
+                fmt::format("{}: viewpoint {} is not a navigation graph node", where, viewpoint));
   }
   return *v;
 }
@@ -63,8 +65,8 @@ Summary summarize(const std::vector<EpisodeMetrics>& episodes) {
     s.shortest_path_length_mean += e.sp;
   }
   const double n = static_cast<double>(episodes.size());
-  for (double* field : {&s.success_rate, &s.oracle_success_rate, &s.nav_error, &s.oracle_error, &s.length, &s.steps,
-                        &s.spl, &s.ndtw, &s.sdtw, &s.cls, &s.shortest_path_length_mean}) {
+  for (double* field : {&s.success_rate, &s.oracle_success_rate, &s.nav_error, &s.oracle_error, &s.length,
+                        &s.steps, &s.spl, &s.ndtw, &s.sdtw, &s.cls, &s.shortest_path_length_mean}) {
     *field /= n;
   }
   return s;
@@ -83,8 +85,9 @@ Evaluator::Evaluator(const graph::ScanSet& scans, std::vector<graph::Episode> ep
       if (const auto it = target_of_path.find(ep.path_id); it != target_of_path.end()) {
         const Target& seen = targets_[it->second];
         if (seen.scan->name() != ep.scan || seen.reference.size() != ep.path.size() ||
-            !std::equal(ep.path.begin(), ep.path.end(), seen.reference.begin(),
-                        [&](const std::string& vp, graph::VertexId v) { return seen.scan->viewpoint_id(v) == vp; })) {
+            !std::equal(
+                ep.path.begin(), ep.path.end(), seen.reference.begin(),
+                [&](const std::string& vp, graph::VertexId v) { return seen.scan->viewpoint_id(v) == vp; })) {
           throw Error("", item, fmt::format("path_id {} appears with two different paths", ep.path_id));
         }
         continue;
@@ -103,12 +106,14 @@ Evaluator::Evaluator(const graph::ScanSet& scans, std::vector<graph::Episode> ep
     std::vector<std::string> ids;
     if (options_.variant == Variant::mp) {
       target_of_path.emplace(ep.path_id, index);
-      for (std::size_t j = 0; j < kMpInstructionsPerPath; ++j) ids.push_back(fmt::format("{}_{}", ep.path_id, j));
+      for (std::size_t j = 0; j < kMpInstructionsPerPath; ++j)
+        ids.push_back(fmt::format("{}_{}", ep.path_id, j));
     } else {
       ids.push_back(ep.instr_id);
     }
     for (auto& id : ids) {
-      if (!target_of_.emplace(id, index).second) throw Error("", id_item(id), "two episodes share this instr_id");
+      if (!target_of_.emplace(id, index).second)
+        throw Error("", id_item(id), "two episodes share this instr_id");
       expected_.push_back(std::move(id));
     }
   }
@@ -136,8 +141,8 @@ EpisodeMetrics Evaluator::score_target(const Target& target, const std::string& 
   const graph::VertexId goal = target.reference.back();
   if (visited.front() != start) {
     throw Error(source, item,
-                fmt::format("trajectory starts at {}, not at the episode start {}", trajectory.front().viewpoint,
-                            scan.viewpoint_id(start)));
+                fmt::format("trajectory starts at {}, not at the episode start {}",
+                            trajectory.front().viewpoint, scan.viewpoint_id(start)));
   }
   EpisodeMetrics m;
   m.instr_id = instr_id;
@@ -147,14 +152,15 @@ EpisodeMetrics Evaluator::score_target(const Target& target, const std::string& 
     if (prev == curr) continue;
     if (!scan.adjacent(prev, curr)) {
       if (!options_.allow_jumps) {
-        throw Error(source, item,
-                    fmt::format("trajectory[{}] -> [{}]: move {} -> {} does not follow a navigation graph edge", k - 1,
-                                k, trajectory[k - 1].viewpoint, trajectory[k].viewpoint));
+        throw Error(
+            source, item,
+            fmt::format("trajectory[{}] -> [{}]: move {} -> {} does not follow a navigation graph edge",
+                        k - 1, k, trajectory[k - 1].viewpoint, trajectory[k].viewpoint));
       }
       if (!std::isfinite(paths.distance(prev, curr))) {
         throw Error(source, item,
-                    fmt::format("trajectory[{}] -> [{}]: {} is unreachable from {}", k - 1, k, trajectory[k].viewpoint,
-                                trajectory[k - 1].viewpoint));
+                    fmt::format("trajectory[{}] -> [{}]: {} is unreachable from {}", k - 1, k,
+                                trajectory[k].viewpoint, trajectory[k - 1].viewpoint));
       }
     }
     m.tl += paths.distance(prev, curr);
@@ -176,7 +182,8 @@ EpisodeMetrics Evaluator::score_target(const Target& target, const std::string& 
   return m;
 }
 
-Evaluation Evaluator::evaluate(const std::vector<graph::EpisodeResult>& results, const std::string& source) const {
+Evaluation Evaluator::evaluate(const std::vector<graph::EpisodeResult>& results,
+                               const std::string& source) const {
   Evaluation out;
   std::vector<char> scored(expected_.size(), 0);
   std::unordered_map<std::string, std::size_t> position;
@@ -203,16 +210,17 @@ Evaluation Evaluator::evaluate(const std::vector<graph::EpisodeResult>& results,
   }
   if (!missing.empty()) {
     throw Error(source, id_item(missing.front()),
-                fmt::format("missing {} of {} expected instr_ids ({} rules): {}", missing.size(), expected_.size(),
-                            variant_name(options_.variant), list_ids(missing)));
+                fmt::format("missing {} of {} expected instr_ids ({} rules): {}", missing.size(),
+                            expected_.size(), variant_name(options_.variant), list_ids(missing)));
   }
   if (!unexpected.empty()) {
-    out.warnings.push_back(
-        fmt::format("{}: ignored {} unexpected instr_id(s): {}", source, unexpected.size(), list_ids(unexpected)));
+    out.warnings.push_back(fmt::format("{}: ignored {} unexpected instr_id(s): {}", source, unexpected.size(),
+                                       list_ids(unexpected)));
   }
   if (!repeated.empty()) {
-    out.warnings.push_back(fmt::format("{}: ignored {} repeated instr_id(s) (the first occurrence counts): {}", source,
-                                       repeated.size(), list_ids(repeated)));
+    out.warnings.push_back(
+        fmt::format("{}: ignored {} repeated instr_id(s) (the first occurrence counts): {}", source,
+                    repeated.size(), list_ids(repeated)));
   }
   out.summary = summarize(out.episodes);
   return out;

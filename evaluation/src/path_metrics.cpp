@@ -1,14 +1,14 @@
+#include <algorithm>
 #include <avln/evaluation/error.hpp>
 #include <avln/evaluation/path_metrics.hpp>
-
-#include <algorithm>
 #include <cmath>
 
 namespace avln::evaluation {
 namespace {
 
 void require_nonempty(std::span<const graph::VertexId> reference, std::span<const graph::VertexId> query) {
-  if (reference.empty() || query.empty()) throw Error("", "path metrics", "reference and query must not be empty");
+  if (reference.empty() || query.empty())
+    throw Error("", "path metrics", "reference and query must not be empty");
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
+#include <fmt/format.h>
+
 #include <avln/detail/json.hpp>
 #include <avln/evaluation/error.hpp>
 #include <avln/evaluation/results.hpp>
 #include <avln/graph/io.hpp>
-
-#include <fmt/format.h>
 
 namespace avln::evaluation {
 namespace {
@@ -31,13 +31,15 @@ graph::EpisodeResult parse_list_entry(simdjson::dom::element element, std::size_
   const std::string at = fmt::format("entry {}", position);
   const auto obj = detail::object<Error>(element, source, at);
   graph::EpisodeResult result;
-  result.instr_id = detail::string<Error>(detail::field<Error>(obj, "instr_id", source, at), source, at + ".instr_id");
+  result.instr_id =
+      detail::string<Error>(detail::field<Error>(obj, "instr_id", source, at), source, at + ".instr_id");
   const std::string item = "instr_id " + result.instr_id;
   result.trajectory = parse_trajectory(detail::field<Error>(obj, "trajectory", source, item), source, item);
   return result;
 }
 
-graph::EpisodeResult parse_dict_entry(std::string_view key, simdjson::dom::element value, const std::string& source) {
+graph::EpisodeResult parse_dict_entry(std::string_view key, simdjson::dom::element value,
+                                      const std::string& source) {
   graph::EpisodeResult result;
   result.instr_id = std::string(key);
   const std::string item = "instr_id " + result.instr_id;
@@ -65,9 +67,11 @@ std::vector<graph::EpisodeResult> parse_results(const std::string& json, const s
   std::vector<graph::EpisodeResult> results;
   if (root.is_array()) {
     std::size_t position = 0;
-    for (auto element : simdjson::dom::array(root)) results.push_back(parse_list_entry(element, position++, source));
+    for (auto element : simdjson::dom::array(root))
+      results.push_back(parse_list_entry(element, position++, source));
   } else if (root.is_object()) {
-    for (auto [key, value] : simdjson::dom::object(root)) results.push_back(parse_dict_entry(key, value, source));
+    for (auto [key, value] : simdjson::dom::object(root))
+      results.push_back(parse_dict_entry(key, value, source));
   } else {
     detail::fail<Error>(source, "top level", "expected a list of results or a dict keyed by instr_id");
   }
@@ -82,7 +86,13 @@ std::string results_to_json(const std::vector<graph::EpisodeResult>& results) {
   detail::JsonWriter w;
   w.raw("[");
   for (std::size_t i = 0; i < results.size(); ++i) {
-    w.raw(i ? ",\n" : "\n").raw("{").key("instr_id").str(results[i].instr_id).raw(", ").key("trajectory").raw("[");
+    w.raw(i ? ",\n" : "\n")
+        .raw("{")
+        .key("instr_id")
+        .str(results[i].instr_id)
+        .raw(", ")
+        .key("trajectory")
+        .raw("[");
     const auto& trajectory = results[i].trajectory;
     for (std::size_t k = 0; k < trajectory.size(); ++k) {
       w.raw(k ? ", [" : "[").str(trajectory[k].viewpoint).raw(", ");

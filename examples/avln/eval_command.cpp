@@ -6,7 +6,6 @@
 #include <avln/evaluation/results.hpp>
 #include <avln/graph/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
-
 #include <cstdio>
 #include <memory>
 #include <unordered_set>
@@ -46,13 +45,17 @@ void print_json(const evaluation::Summary& s) {
 void print_table(const evaluation::Summary& s, const EvalOptions& o) {
   std::printf("%s: %zu episodes scored (%s rules%s)\n", o.results.c_str(), s.num_scored, o.variant.c_str(),
               o.no_dedupe ? ", nDTW/CLS without de-duplication" : "");
-  const std::pair<const char*, double> rows[] = {
-      {"success rate (SR)", s.success_rate}, {"oracle success rate (OSR)", s.oracle_success_rate},
-      {"navigation error (NE, m)", s.nav_error}, {"oracle error (m)", s.oracle_error},
-      {"trajectory length (TL, m)", s.length}, {"steps", s.steps},
-      {"SPL", s.spl}, {"nDTW", s.ndtw},
-      {"SDTW", s.sdtw}, {"CLS", s.cls},
-      {"shortest path length (m)", s.shortest_path_length_mean}};
+  const std::pair<const char*, double> rows[] = {{"success rate (SR)", s.success_rate},
+                                                 {"oracle success rate (OSR)", s.oracle_success_rate},
+                                                 {"navigation error (NE, m)", s.nav_error},
+                                                 {"oracle error (m)", s.oracle_error},
+                                                 {"trajectory length (TL, m)", s.length},
+                                                 {"steps", s.steps},
+                                                 {"SPL", s.spl},
+                                                 {"nDTW", s.ndtw},
+                                                 {"SDTW", s.sdtw},
+                                                 {"CLS", s.cls},
+                                                 {"shortest path length (m)", s.shortest_path_length_mean}};
   for (const auto& [name, value] : rows) std::printf("  %-28s %10.6f\n", name, value);
 }
 
@@ -74,9 +77,10 @@ void run_eval(EvalOptions o) {
     episodes.insert(episodes.end(), data.episodes().begin(), data.episodes().end());
   }
   const auto scans = graph::ScanSet::load(o.connectivity, scan_names);
-  const evaluation::Evaluator evaluator(
-      scans, std::move(episodes),
-      {.variant = evaluation::parse_variant(o.variant), .dedupe = !o.no_dedupe, .allow_jumps = o.allow_jumps});
+  const evaluation::Evaluator evaluator(scans, std::move(episodes),
+                                        {.variant = evaluation::parse_variant(o.variant),
+                                         .dedupe = !o.no_dedupe,
+                                         .allow_jumps = o.allow_jumps});
   const auto out = evaluator.evaluate(evaluation::read_results(o.results), o.results);
   for (const auto& warning : out.warnings) std::fprintf(stderr, "avln: warning: %s\n", warning.c_str());
   if (!o.per_item.empty()) evaluation::write_per_item(o.per_item, out.episodes);
@@ -92,12 +96,15 @@ void run_eval(EvalOptions o) {
 void add_eval_command(CLI::App& app) {
   auto options = std::make_shared<EvalOptions>();
   auto* cmd = app.add_subcommand("eval", "score a results file: SR, OSR, NE, TL, SPL, nDTW, SDTW, CLS");
-  cmd->add_option("--connectivity", options->connectivity, "folder of <scan>_connectivity.json files")->required();
+  cmd->add_option("--connectivity", options->connectivity, "folder of <scan>_connectivity.json files")
+      ->required();
   cmd->add_option("--episodes", options->episodes, "R2R-format dataset file(s) with the ground truth")
       ->required()
       ->expected(1, -1);
-  cmd->add_option("results", options->results, "results JSON (.gz ok): list of {instr_id, trajectory} or dict");
-  cmd->add_option("--variant", options->variant, "id rules: mp (ids _0.._2, official) or envdrop (every instruction)")
+  cmd->add_option("results", options->results,
+                  "results JSON (.gz ok): list of {instr_id, trajectory} or dict");
+  cmd->add_option("--variant", options->variant,
+                  "id rules: mp (ids _0.._2, official) or envdrop (every instruction)")
       ->check(CLI::IsMember({"mp", "envdrop"}));
   cmd->add_option("--per-item", options->per_item, "write per-episode metrics (JSON list, .gz ok)");
   cmd->add_flag("--no-dedupe", options->no_dedupe, "nDTW/CLS on every trajectory entry, repeats included");

@@ -1,10 +1,9 @@
+#include <fmt/format.h>
+
 #include <avln/detail/json.hpp>
 #include <avln/graph/dataset.hpp>
 #include <avln/graph/error.hpp>
 #include <avln/graph/io.hpp>
-
-#include <fmt/format.h>
-
 #include <unordered_set>
 
 namespace avln::graph {
@@ -26,14 +25,16 @@ PathRecord parse_record(simdjson::dom::element element, std::size_t position, co
   if (record.path.empty()) detail::fail(source, item + ".path", "empty path");
   record.heading = detail::number(detail::field(obj, "heading", source, item), source, item + ".heading");
   if (detail::has_field(obj, "distance")) {
-    record.distance = detail::number(detail::field(obj, "distance", source, item), source, item + ".distance");
+    record.distance =
+        detail::number(detail::field(obj, "distance", source, item), source, item + ".distance");
   }
   if (detail::has_field(obj, "instructions")) {
     const auto list =
         detail::array(detail::field(obj, "instructions", source, item), source, item + ".instructions");
     k = 0;
     for (auto text : list) {
-      record.instructions.push_back(detail::string(text, source, fmt::format("{}.instructions[{}]", item, k++)));
+      record.instructions.push_back(
+          detail::string(text, source, fmt::format("{}.instructions[{}]", item, k++)));
     }
   }
   return record;
@@ -56,7 +57,9 @@ void expand(const PathRecord& record, std::vector<Episode>& out) {
 
 }  // namespace
 
-Dataset Dataset::load(const std::filesystem::path& file) { return parse(read_text_file(file), file.string()); }
+Dataset Dataset::load(const std::filesystem::path& file) {
+  return parse(read_text_file(file), file.string());
+}
 
 Dataset Dataset::parse(const std::string& json, const std::string& source) {
   simdjson::dom::parser parser;
@@ -86,8 +89,9 @@ void Dataset::validate(const ScanSet& scans) const {
     }
     for (std::size_t k = 1; k < vertices.size(); ++k) {
       if (vertices[k] != vertices[k - 1] && !scan.adjacent(vertices[k - 1], vertices[k])) {
-        throw Error(source_, item,
-                    fmt::format("path viewpoints {} -> {} are not neighbours", record.path[k - 1], record.path[k]));
+        throw Error(
+            source_, item,
+            fmt::format("path viewpoints {} -> {} are not neighbours", record.path[k - 1], record.path[k]));
       }
     }
   }

@@ -1,10 +1,9 @@
-#include <avln/graph/error.hpp>
-#include <avln/graph/io.hpp>
-#include <avln/graph/tokenizer.hpp>
-
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <avln/graph/error.hpp>
+#include <avln/graph/io.hpp>
+#include <avln/graph/tokenizer.hpp>
 #include <cctype>
 #include <cstring>
 #include <sstream>
@@ -22,7 +21,9 @@ bool is_word_char(unsigned char c) { return c >= 0x80 || c == '_' || std::isalnu
 // Python's str.isspace() on ASCII.
 bool is_space(unsigned char c) { return c == ' ' || (c >= '\t' && c <= '\r') || (c >= 0x1c && c <= 0x1f); }
 
-bool is_punctuation(char c) { return c != '\0' && std::strchr("!\"#$%&'()*+,-./:;<=>?@[\\]^_`{|}~", c) != nullptr; }
+bool is_punctuation(char c) {
+  return c != '\0' && std::strchr("!\"#$%&'()*+,-./:;<=>?@[\\]^_`{|}~", c) != nullptr;
+}
 
 std::string_view strip(std::string_view s) {
   while (!s.empty() && is_space(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
@@ -91,7 +92,8 @@ Vocabulary Vocabulary::from_tokens(std::vector<std::string> tokens, const std::s
   for (std::size_t i = 0; i < tokens.size(); ++i) {
     const std::string item = fmt::format("line {}", i + 1);
     if (tokens[i].empty()) throw Error(source, item, "empty token");
-    if (tokens[i] == kBosToken && i + 1 != tokens.size()) throw Error(source, item, "<BOS> must be the last token");
+    if (tokens[i] == kBosToken && i + 1 != tokens.size())
+      throw Error(source, item, "<BOS> must be the last token");
     if (!vocab.index_.emplace(tokens[i], static_cast<int>(i)).second) {
       throw Error(source, item, fmt::format("duplicate token '{}'", tokens[i]));
     }

@@ -1,21 +1,24 @@
 // Evaluator speed on val_seen: reading the results file, building the Evaluator, scoring the 1,020
 // random-agent trajectories (MP rules, with nDTW/SDTW/CLS), and the whole load + score pipeline.
 // Peer: tests/bench/python/eval_reference.py (the official MP eval.py logic with networkx), same files.
+#include <benchmark/benchmark.h>
+
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/evaluation/results.hpp>
 #include <avln/graph/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
-
-#include <benchmark/benchmark.h>
 
 #include "bench_data.hpp"
 
 namespace {
 
 struct ValSeen {
-  avln::graph::Dataset data = avln::graph::Dataset::load(avln::bench::data_dir() / "R2R" / "R2R_val_seen.json");
-  avln::graph::ScanSet scans = avln::graph::ScanSet::load(avln::bench::data_dir() / "connectivity", data.scans());
-  std::filesystem::path results_file = avln::bench::data_dir() / "reference" / "val_seen" / "random_agent.json.gz";
+  avln::graph::Dataset data =
+      avln::graph::Dataset::load(avln::bench::data_dir() / "R2R" / "R2R_val_seen.json");
+  avln::graph::ScanSet scans =
+      avln::graph::ScanSet::load(avln::bench::data_dir() / "connectivity", data.scans());
+  std::filesystem::path results_file =
+      avln::bench::data_dir() / "reference" / "val_seen" / "random_agent.json.gz";
   std::vector<avln::graph::EpisodeResult> results = avln::evaluation::read_results(results_file);
 };
 

@@ -1,14 +1,13 @@
 // The evaluator against the val_seen reference files (r2r-conventions section 6): every aggregate of
 // metrics_*.json and every field of every per_item_*.json.gz row, 3 agents x 2 variants, to 1e-9.
+#include <gtest/gtest.h>
+
 #include <avln/detail/json.hpp>
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/evaluation/report.hpp>
 #include <avln/evaluation/results.hpp>
 #include <avln/graph/dataset.hpp>
 #include <avln/graph/io.hpp>
-
-#include <gtest/gtest.h>
-
 #include <map>
 
 #include "test_data.hpp"
@@ -29,7 +28,8 @@ const avln::graph::Dataset& val_seen() {
 }
 
 Evaluation evaluate(const std::string& agent, Variant variant, bool dedupe = true) {
-  const Evaluator evaluator(avln::test::real_scans(), val_seen().episodes(), {.variant = variant, .dedupe = dedupe});
+  const Evaluator evaluator(avln::test::real_scans(), val_seen().episodes(),
+                            {.variant = variant, .dedupe = dedupe});
   const auto file = reference_dir() / (agent + "_agent.json.gz");
   return evaluator.evaluate(avln::evaluation::read_results(file), file.string());
 }
@@ -77,13 +77,14 @@ TEST_P(ReferenceMetrics, AggregatesMatch) {
       reference_dir() / ("metrics_" + agent + "_" + avln::evaluation::variant_name(variant) + ".json");
   simdjson::dom::parser parser;
   const auto root = avln::detail::parse_json(parser, avln::graph::read_text_file(file), file.string());
-  expect_same(numbers_of(avln::detail::object(root, file.string(), ""), file.string()), summary_fields(out.summary),
-              file.string());
+  expect_same(numbers_of(avln::detail::object(root, file.string(), ""), file.string()),
+              summary_fields(out.summary), file.string());
   // The writer's output reads back to the same numbers.
   simdjson::dom::parser again;
-  const auto written = avln::detail::parse_json(again, avln::evaluation::summary_to_json(out.summary), "written");
-  expect_same(numbers_of(avln::detail::object(written, "written", ""), "written"), summary_fields(out.summary),
-              "written");
+  const auto written =
+      avln::detail::parse_json(again, avln::evaluation::summary_to_json(out.summary), "written");
+  expect_same(numbers_of(avln::detail::object(written, "written", ""), "written"),
+              summary_fields(out.summary), "written");
 }
 
 TEST_P(ReferenceMetrics, PerItemRowsMatch) {
@@ -95,7 +96,8 @@ TEST_P(ReferenceMetrics, PerItemRowsMatch) {
   // Compare our per-item writer's output, so the writer is checked too.
   simdjson::dom::parser ours_parser;
   const auto ours = avln::detail::array(
-      avln::detail::parse_json(ours_parser, avln::evaluation::per_item_to_json(out.episodes), "ours"), "ours", "");
+      avln::detail::parse_json(ours_parser, avln::evaluation::per_item_to_json(out.episodes), "ours"), "ours",
+      "");
   simdjson::dom::parser parser;
   const auto rows = avln::detail::array(
       avln::detail::parse_json(parser, avln::graph::read_text_file(file), file.string()), file.string(), "");
@@ -136,7 +138,8 @@ TEST(ReferenceIds, MpScores1020AndWarnsAbout757_3) {
   const Evaluation mp = evaluate("random", Variant::mp);
   EXPECT_EQ(mp.summary.num_scored, 1020u);
   ASSERT_EQ(mp.warnings.size(), 1u);
-  EXPECT_NE(mp.warnings[0].find("ignored 1 unexpected instr_id(s): 757_3"), std::string::npos) << mp.warnings[0];
+  EXPECT_NE(mp.warnings[0].find("ignored 1 unexpected instr_id(s): 757_3"), std::string::npos)
+      << mp.warnings[0];
   const Evaluation ed = evaluate("random", Variant::envdrop);
   EXPECT_EQ(ed.summary.num_scored, 1021u);
   EXPECT_TRUE(ed.warnings.empty());

@@ -1,12 +1,11 @@
 // Evaluator id rules, per-episode quantities and every bad-input case, on the toy scan.
+#include <gtest/gtest.h>
+
 #include <avln/evaluation/error.hpp>
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/evaluation/report.hpp>
 #include <avln/evaluation/results.hpp>
 #include <avln/graph/io.hpp>
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 
 #include "test_data.hpp"
@@ -112,8 +111,9 @@ TEST(EvaluatorErrors, TrajectoryStartingElsewhere) {
 }
 
 TEST(EvaluatorErrors, NonAdjacentMove) {
-  EXPECT_EQ(error_of(toy_evaluator(), all_three(walk({"a", "b", "d"}))),
-            "res.json: instr_id 1_0: trajectory[1] -> [2]: move b -> d does not follow a navigation graph edge");
+  EXPECT_EQ(
+      error_of(toy_evaluator(), all_three(walk({"a", "b", "d"}))),
+      "res.json: instr_id 1_0: trajectory[1] -> [2]: move b -> d does not follow a navigation graph edge");
 }
 
 TEST(Evaluator, AllowJumpsChargesTheGeodesicLength) {
@@ -144,7 +144,8 @@ TEST(EvaluatorErrors, EpisodeWithoutGoal) {
 
 TEST(EvaluatorErrors, EpisodeInUnknownScan) {
   const auto data = avln::graph::Dataset::parse(
-      R"([{"scan": "nope", "path_id": 4, "path": ["a", "b"], "heading": 0, "instructions": ["x"]}])", "d.json");
+      R"([{"scan": "nope", "path_id": 4, "path": ["a", "b"], "heading": 0, "instructions": ["x"]}])",
+      "d.json");
   try {
     Evaluator(avln::test::toy_scans(), data.episodes());
     FAIL() << "no error";
@@ -173,7 +174,8 @@ TEST(ResultsErrors, NotJson) {
 }
 
 TEST(ResultsErrors, TopLevelScalar) {
-  EXPECT_EQ(results_error("42"), "res.json: top level: expected a list of results or a dict keyed by instr_id");
+  EXPECT_EQ(results_error("42"),
+            "res.json: top level: expected a list of results or a dict keyed by instr_id");
 }
 
 TEST(ResultsErrors, MissingTrajectory) {
@@ -197,8 +199,8 @@ TEST(ResultsErrors, DictKeyDisagreesWithInstrId) {
 }
 
 TEST(Results, DictFormatKeepsFileOrder) {
-  const auto results =
-      parse_results(R"({"1_2": {"instr_id": "1_2", "trajectory": [["a", 1.5, 0]]}, "1_0": [["a", 0, 0.5]]})", "r");
+  const auto results = parse_results(
+      R"({"1_2": {"instr_id": "1_2", "trajectory": [["a", 1.5, 0]]}, "1_0": [["a", 0, 0.5]]})", "r");
   ASSERT_EQ(results.size(), 2u);
   EXPECT_EQ(results[0].instr_id, "1_2");
   EXPECT_EQ(results[0].trajectory[0].heading, 1.5);
@@ -207,8 +209,8 @@ TEST(Results, DictFormatKeepsFileOrder) {
 }
 
 TEST(Results, WriteReadRoundTripGz) {
-  const std::vector<EpisodeResult> results{{"1_0", {{"a", 0.1, -0.5235987755982988}, {"b", 3.141592653589793, 0}}},
-                                           {"1_1", {}}};
+  const std::vector<EpisodeResult> results{
+      {"1_0", {{"a", 0.1, -0.5235987755982988}, {"b", 3.141592653589793, 0}}}, {"1_1", {}}};
   const auto file = avln::test::temp_dir("results") / "out.json.gz";
   write_results(file, results);
   const auto back = read_results(file);

@@ -1,10 +1,9 @@
 // nDTW, SDTW and CLS on the toy scan, against values computed by hand from the definitions of
 // r2r-conventions 4.5 (the doc quotes no GR doctest values).
-#include <avln/evaluation/path_metrics.hpp>
-
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <avln/evaluation/path_metrics.hpp>
 #include <cmath>
 
 #include "toy_world.hpp"

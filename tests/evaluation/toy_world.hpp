@@ -4,7 +4,6 @@
 
 #include <avln/graph/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
-
 #include <string>
 
 namespace avln::test {

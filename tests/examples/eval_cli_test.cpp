@@ -12,8 +12,12 @@ using avln::test::run_cli;
 
 std::vector<std::string> eval_args(const std::string& results) {
   const auto data = avln::test::data_dir();
-  return {"eval", "--connectivity", (data / "connectivity").string(), "--episodes",
-          (data / "R2R" / "R2R_val_seen.json").string(), (data / "reference" / "val_seen" / results).string()};
+  return {"eval",
+          "--connectivity",
+          (data / "connectivity").string(),
+          "--episodes",
+          (data / "R2R" / "R2R_val_seen.json").string(),
+          (data / "reference" / "val_seen" / results).string()};
 }
 
 TEST(EvalCli, JsonMatchesReferenceAndWarnsOn757_3) {
@@ -36,7 +40,8 @@ TEST(EvalCli, EnvDropNoDedupeTableAndPerItem) {
   args.push_back(out.string());
   const auto r = run_cli(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("1021 episodes scored (envdrop rules, nDTW/CLS without de-duplication)"), std::string::npos)
+  EXPECT_NE(r.out.find("1021 episodes scored (envdrop rules, nDTW/CLS without de-duplication)"),
+            std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("0.274225"), std::string::npos) << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err;
@@ -45,7 +50,8 @@ TEST(EvalCli, EnvDropNoDedupeTableAndPerItem) {
 
 TEST(EvalCli, BadResultsIsOneLineError) {
   AVLN_REQUIRE_DATA();
-  const auto bad = avln::test::write_file(avln::test::temp_dir("eval-cli-bad") / "bad.json", "[{\"instr_id\": ");
+  const auto bad =
+      avln::test::write_file(avln::test::temp_dir("eval-cli-bad") / "bad.json", "[{\"instr_id\": ");
   auto args = eval_args("random_agent.json.gz");
   args.back() = bad.string();
   const auto r = run_cli(args);

@@ -1,9 +1,8 @@
 // R2R dataset files: expansion into episodes, the real splits of r2r-conventions 3.2, bad input.
-#include <avln/graph/dataset.hpp>
-#include <avln/graph/error.hpp>
-
 #include <gtest/gtest.h>
 
+#include <avln/graph/dataset.hpp>
+#include <avln/graph/error.hpp>
 #include <set>
 
 #include "test_data.hpp"
@@ -45,7 +44,8 @@ TEST(Dataset, ExpandsInstructionsIntoEpisodes) {
 }
 
 TEST(Dataset, RecordWithoutInstructionsGivesOneEpisode) {
-  const Dataset data = Dataset::parse(R"([{"scan": "s", "path_id": 3, "path": ["a", "b"], "heading": 0}])", "r");
+  const Dataset data =
+      Dataset::parse(R"([{"scan": "s", "path_id": 3, "path": ["a", "b"], "heading": 0}])", "r");
   ASSERT_EQ(data.episodes().size(), 1u);
   EXPECT_EQ(data.episodes()[0].instr_id, "3_0");
   EXPECT_TRUE(data.episodes()[0].instruction.empty());
@@ -67,7 +67,8 @@ TEST(DatasetErrors, TopLevelNotAList) {
 }
 
 TEST(DatasetErrors, MissingPathId) {
-  EXPECT_EQ(error_of(R"([{"scan": "s", "path": ["a"], "heading": 0}])"), "data.json: record 0: missing field 'path_id'");
+  EXPECT_EQ(error_of(R"([{"scan": "s", "path": ["a"], "heading": 0}])"),
+            "data.json: record 0: missing field 'path_id'");
 }
 
 TEST(DatasetErrors, PathIdNotAnInteger) {
@@ -86,12 +87,14 @@ TEST(DatasetErrors, PathEntryNotAString) {
 }
 
 TEST(DatasetErrors, EmptyPath) {
-  EXPECT_EQ(error_of(R"([{"scan": "s", "path_id": 7, "path": [], "heading": 0}])"), "data.json: path_id 7.path: empty path");
+  EXPECT_EQ(error_of(R"([{"scan": "s", "path_id": 7, "path": [], "heading": 0}])"),
+            "data.json: path_id 7.path: empty path");
 }
 
 TEST(DatasetErrors, InstructionNotAString) {
-  EXPECT_EQ(error_of(R"([{"scan": "s", "path_id": 7, "path": ["a"], "heading": 0, "instructions": ["go", 1]}])"),
-            "data.json: path_id 7.instructions[1]: expected a string");
+  EXPECT_EQ(
+      error_of(R"([{"scan": "s", "path_id": 7, "path": ["a"], "heading": 0, "instructions": ["go", 1]}])"),
+      "data.json: path_id 7.instructions[1]: expected a string");
 }
 
 TEST(DatasetErrors, LoadMissingFileNamesIt) {
@@ -131,9 +134,10 @@ TEST(DatasetValidate, ConsecutiveViewpointsNotNeighbours) {
   avln::graph::VertexId far = 1;
   while (scan.adjacent(0, far) || !scan.is_node(far)) ++far;
   const std::string a = scan.viewpoint_id(0), b = scan.viewpoint_id(far);
-  const std::string json = R"([{"scan": "17DRP5sb8fy", "path_id": 5, "path": [")" + a + R"(", ")" + b +
-                           R"("], "heading": 0}])";
-  EXPECT_EQ(validate_error(json), "bad.json: path_id 5: path viewpoints " + a + " -> " + b + " are not neighbours");
+  const std::string json =
+      R"([{"scan": "17DRP5sb8fy", "path_id": 5, "path": [")" + a + R"(", ")" + b + R"("], "heading": 0}])";
+  EXPECT_EQ(validate_error(json),
+            "bad.json: path_id 5: path viewpoints " + a + " -> " + b + " are not neighbours");
 }
 
 struct SplitStats {

@@ -1,9 +1,9 @@
 // The MP/EnvDrop tokenizer rule, the vocabulary and the encoding of active-vln-reference 1.1.
-#include <avln/graph/error.hpp>
-#include <avln/graph/tokenizer.hpp>
-
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
+
+#include <avln/graph/error.hpp>
+#include <avln/graph/tokenizer.hpp>
 
 #include "test_data.hpp"
 
@@ -19,7 +19,8 @@ TEST(Tokenizer, SplitsOnNonWordRuns) {
 }
 
 TEST(Tokenizer, ExplodesPunctuationButKeepsDots) {
-  EXPECT_EQ(split_sentence("it's here!? wait.. ok"), (Tokens{"it", "'", "s", "here", "!", "?", "wait", "..", "ok"}));
+  EXPECT_EQ(split_sentence("it's here!? wait.. ok"),
+            (Tokens{"it", "'", "s", "here", "!", "?", "wait", "..", "ok"}));
   EXPECT_EQ(split_sentence("a...b"), (Tokens{"a", "...", "b"}));
 }
 
@@ -47,7 +48,9 @@ RC_GTEST_PROP(Tokenizer, TokensAreLowercaseStrippedAndNonEmpty, (const std::stri
   }
 }
 
-Vocabulary small_vocab() { return Vocabulary::from_tokens({"<PAD>", "<UNK>", "<EOS>", "walk", "the"}, "v.txt"); }
+Vocabulary small_vocab() {
+  return Vocabulary::from_tokens({"<PAD>", "<UNK>", "<EOS>", "walk", "the"}, "v.txt");
+}
 
 TEST(Vocabulary, AppendsBos) {
   const Vocabulary v = small_vocab();
@@ -93,7 +96,8 @@ TEST(VocabularyErrors, DuplicateToken) {
 }
 
 TEST(VocabularyErrors, EmptyLine) {
-  const auto file = avln::test::write_file(avln::test::temp_dir("vocab-empty") / "v.txt", "<PAD>\n<UNK>\n<EOS>\n\nwalk\n");
+  const auto file =
+      avln::test::write_file(avln::test::temp_dir("vocab-empty") / "v.txt", "<PAD>\n<UNK>\n<EOS>\n\nwalk\n");
   try {
     Vocabulary::load(file);
     FAIL() << "no error";
@@ -109,7 +113,8 @@ TEST(VocabularyReal, TrainStatistics) {
   const auto val = avln::graph::Dataset::load(dir / "R2R_val_seen.json");
   auto mean_tokens = [](const avln::graph::Dataset& data) {
     double total = 0;
-    for (const auto& ep : data.episodes()) total += static_cast<double>(split_sentence(ep.instruction).size());
+    for (const auto& ep : data.episodes())
+      total += static_cast<double>(split_sentence(ep.instruction).size());
     return total / static_cast<double>(data.episodes().size());
   };
   EXPECT_NEAR(mean_tokens(train), 29.4097, 1e-4);  // section 3.2: 29.4

@@ -19,7 +19,6 @@
 #include <avln/graph/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/graph/trajectory.hpp>
-
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -34,18 +33,18 @@ Variant parse_variant(const std::string& name);
 
 struct Options {
   Variant variant = Variant::mp;
-  bool dedupe = true;               // nDTW/SDTW/CLS on de-duplicated viewpoints (the reference metrics)
-  bool allow_jumps = false;         // charge a non-adjacent move its geodesic length instead of failing
-  double success_distance = 3.0;    // SR/OSR: ne < this; SDTW: ne <= this
-  double dtw_threshold = 3.0;       // d_th of nDTW and CLS
+  bool dedupe = true;             // nDTW/SDTW/CLS on de-duplicated viewpoints (the reference metrics)
+  bool allow_jumps = false;       // charge a non-adjacent move its geodesic length instead of failing
+  double success_distance = 3.0;  // SR/OSR: ne < this; SDTW: ne <= this
+  double dtw_threshold = 3.0;     // d_th of nDTW and CLS
 };
 
 struct EpisodeMetrics {
   std::string instr_id;
-  double ne = 0;   // navigation error
-  double oe = 0;   // oracle error
-  double tl = 0;   // trajectory length
-  double sp = 0;   // shortest start -> goal distance
+  double ne = 0;  // navigation error
+  double oe = 0;  // oracle error
+  double tl = 0;  // trajectory length
+  double sp = 0;  // shortest start -> goal distance
   std::size_t steps = 0;
   double ndtw = 0;
   double sdtw = 0;
@@ -74,7 +73,7 @@ struct Summary {
 struct Evaluation {
   std::vector<EpisodeMetrics> episodes;  // scored episodes in results-file order
   Summary summary;
-  std::vector<std::string> warnings;     // ignored unexpected or repeated instr_ids
+  std::vector<std::string> warnings;  // ignored unexpected or repeated instr_ids
 };
 
 Summary summarize(const std::vector<EpisodeMetrics>& episodes);
@@ -87,7 +86,8 @@ class Evaluator {
   Evaluator(const graph::ScanSet& scans, std::vector<graph::Episode> episodes, Options options = {});
 
   // Scores `results` by the variant's id rules; `source` names the results in errors.
-  Evaluation evaluate(const std::vector<graph::EpisodeResult>& results, const std::string& source = "results") const;
+  Evaluation evaluate(const std::vector<graph::EpisodeResult>& results,
+                      const std::string& source = "results") const;
   // Scores one trajectory of an expected id (throws for an unexpected one).
   EpisodeMetrics score(const std::string& instr_id, const graph::Trajectory& trajectory,
                        const std::string& source = "results") const;

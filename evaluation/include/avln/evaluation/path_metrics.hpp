@@ -7,7 +7,6 @@
 #pragma once
 
 #include <avln/graph/shortest_paths.hpp>
-
 #include <span>
 #include <vector>
 
@@ -16,7 +15,8 @@ namespace avln::evaluation {
 // Q with consecutive duplicates removed (heading-only trajectory entries dropped).
 std::vector<graph::VertexId> remove_repeats(std::span<const graph::VertexId> query);
 
-// DTW(R, Q): M[0][0] = 0, M[i][0] = M[0][j] = inf, M[i][j] = d(q_i, r_j) + min(M[i-1][j], M[i][j-1], M[i-1][j-1]).
+// DTW(R, Q): M[0][0] = 0, M[i][0] = M[0][j] = inf, M[i][j] = d(q_i, r_j) + min(M[i-1][j], M[i][j-1],
+// M[i-1][j-1]).
 double dtw(const graph::ShortestPaths& paths, std::span<const graph::VertexId> reference,
            std::span<const graph::VertexId> query);
 // exp(-DTW(R, Q) / (|R| * d_th)).

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <avln/evaluation/evaluator.hpp>
-
 #include <filesystem>
 #include <string>
 #include <vector>

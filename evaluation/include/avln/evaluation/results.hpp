@@ -2,13 +2,13 @@
 // Usage: auto results = avln::evaluation::read_results("random_agent.json.gz");
 //        avln::evaluation::write_results("out.json", results);
 //
-// List format (MP `eval.py`): [{"instr_id": "<path_id>_<k>", "trajectory": [[viewpoint, heading, elevation], ...]}].
-// Dict format (speaker_follower `write_results`): {"<instr_id>": {"instr_id": ..., "trajectory": [...]}, ...};
-// a value may also be the trajectory array itself. Entries keep the file order; other fields are ignored.
+// List format (MP `eval.py`): [{"instr_id": "<path_id>_<k>", "trajectory": [[viewpoint, heading, elevation],
+// ...]}]. Dict format (speaker_follower `write_results`): {"<instr_id>": {"instr_id": ..., "trajectory":
+// [...]}, ...}; a value may also be the trajectory array itself. Entries keep the file order; other fields
+// are ignored.
 #pragma once
 
 #include <avln/graph/trajectory.hpp>
-
 #include <filesystem>
 #include <string>
 #include <vector>

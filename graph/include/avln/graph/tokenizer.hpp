@@ -10,7 +10,6 @@
 #pragma once
 
 #include <avln/graph/dataset.hpp>
-
 #include <cstddef>
 #include <filesystem>
 #include <optional>
