@@ -11,5 +11,6 @@ namespace avln::cli {
 void add_graph_command(CLI::App& app);
 void add_baseline_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
 
 }  // namespace avln::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   avln::cli::add_graph_command(app);
   avln::cli::add_baseline_command(app);
   avln::cli::add_demo_command(app);
+  avln::cli::add_eval_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
