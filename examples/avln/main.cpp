@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   avln::cli::add_graph_command(app);
   avln::cli::add_baseline_command(app);
+  avln::cli::add_demo_command(app);
+  avln::cli::add_eval_command(app);
+  avln::cli::add_synth_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
