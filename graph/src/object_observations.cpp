@@ -12,12 +12,18 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <thread>
 
 namespace avln::graph {
 namespace {
+
+// Entry positions (view * dim + dimension) are 32-bit.
+constexpr std::size_t kMaxDim = std::numeric_limits<std::uint32_t>::max() / kViewCount;
+
+using ObjectEntry = ObjectObservations::Entry;
 
 // One object of one viewpoint file: its distinct words and the area fraction of its box in each view.
 struct RawObject {
@@ -155,6 +161,37 @@ std::vector<std::string> count_vocabulary(const std::vector<std::vector<RawObjec
   return out;
 }
 
+// Appends the non-zero (position, value) entries of one viewpoint, position = view * dim + dimension.
+template <class Dimension>
+void encode_row(const std::vector<RawObject>& objects, const Dimension& dimension,
+                const ObjectEncoding& encoding, std::size_t dim, std::vector<ObjectEntry>& entries) {
+  std::map<std::uint32_t, double> values;  // sorted by position, so each view's entries are contiguous
+  for (const RawObject& object : objects) {
+    for (const std::string& word : object.words) {
+      const std::int64_t d = dimension(word);
+      if (d < 0) continue;
+      for (const auto& [view, area] : object.views) {
+        double& value = values[static_cast<std::uint32_t>(static_cast<std::size_t>(view) * dim + d)];
+        value = encoding.weight == ObjectWeight::binary ? 1.0 : value + area;
+      }
+    }
+  }
+  auto it = values.begin();
+  while (it != values.end()) {
+    const std::size_t view = it->first / dim;
+    auto end = it;
+    double l1 = 0, l2 = 0;
+    for (; end != values.end() && end->first / dim == view; ++end) {
+      l1 += std::fabs(end->second);
+      l2 += end->second * end->second;
+    }
+    const double scale = encoding.normalisation == Normalisation::l1   ? 1.0 / l1
+                         : encoding.normalisation == Normalisation::l2 ? 1.0 / std::sqrt(l2)
+                                                                       : 1.0;
+    for (; it != end; ++it) entries.push_back({it->first, static_cast<float>(it->second * scale)});
+  }
+}
+
 template <class F>
 void parallel_for(std::size_t n, unsigned threads, F&& body) {
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
@@ -175,6 +212,7 @@ void parallel_for(std::size_t n, unsigned threads, F&& body) {
           failed_at = i;
           failure = std::current_exception();
         }
+        next = n;  // files already handed out finish; those after a failure do not matter
       }
     }
   };
@@ -242,6 +280,9 @@ ObjectObservations ObjectObservations::load(const std::filesystem::path& dir, co
 
   std::unordered_map<std::string_view, std::uint32_t> dimension_of;
   if (encoding.hash_dims > 0) {
+    if (encoding.hash_dims > kMaxDim)
+      throw Error("ObjectEncoding.hash_dims", "",
+                  fmt::format("{} exceeds the maximum {}", encoding.hash_dims, kMaxDim));
     out.dim_ = encoding.hash_dims;
   } else {
     out.vocabulary_ =
@@ -251,6 +292,9 @@ ObjectObservations ObjectObservations::load(const std::filesystem::path& dir, co
         throw Error("ObjectEncoding.vocabulary", "word '" + out.vocabulary_[d] + "'", "appears twice");
     }
     out.dim_ = out.vocabulary_.size();
+    if (out.dim_ > kMaxDim)
+      throw Error("ObjectEncoding.vocabulary", "",
+                  fmt::format("{} words exceed the maximum {}", out.dim_, kMaxDim));
   }
   auto dimension = [&](const std::string& word) -> std::int64_t {
     if (encoding.hash_dims > 0) return static_cast<std::int64_t>(fnv1a(word) % encoding.hash_dims);
@@ -258,33 +302,8 @@ ObjectObservations ObjectObservations::load(const std::filesystem::path& dir, co
     return found == dimension_of.end() ? std::int64_t{-1} : std::int64_t{found->second};
   };
 
-  std::vector<double> row_values;
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    std::map<std::uint32_t, double> values;  // position -> value, sorted
-    for (const RawObject& object : parsed[r]) {
-      for (const std::string& word : object.words) {
-        const std::int64_t d = dimension(word);
-        if (d < 0) continue;
-        for (const auto& [view, area] : object.views) {
-          double& value = values[static_cast<std::uint32_t>(static_cast<std::size_t>(view) * out.dim_ + d)];
-          value = encoding.weight == ObjectWeight::binary ? 1.0 : value + area;
-        }
-      }
-    }
-    auto it = values.begin();
-    while (it != values.end()) {  // normalise each view's run of entries
-      const std::size_t view = it->first / out.dim_;
-      auto end = it;
-      double l1 = 0, l2 = 0;
-      for (; end != values.end() && end->first / out.dim_ == view; ++end) {
-        l1 += std::fabs(end->second);
-        l2 += end->second * end->second;
-      }
-      const double scale = encoding.normalisation == Normalisation::l1   ? 1.0 / l1
-                           : encoding.normalisation == Normalisation::l2 ? 1.0 / std::sqrt(l2)
-                                                                         : 1.0;
-      for (; it != end; ++it) out.entries_.push_back({it->first, static_cast<float>(it->second * scale)});
-    }
+  for (const auto& objects : parsed) {
+    encode_row(objects, dimension, encoding, out.dim_, out.entries_);
     out.row_offsets_.push_back(out.entries_.size());
   }
   return out;

@@ -288,4 +288,25 @@ TEST(ObjectObservationsTiny, RepeatedWordInGivenVocabulary) {
   EXPECT_NE(what.find("word 'a': appears twice"), std::string::npos) << what;
 }
 
+TEST(ObjectObservationsTiny, HashDimsTooLarge) {
+  const auto dir = tiny_folder("hash", R"({"aaa": {}})");
+  EXPECT_NE(load_error(dir, {.hash_dims = std::size_t{1} << 40})
+                .find("ObjectEncoding.hash_dims: 1099511627776 exceeds"),
+            std::string::npos);
+}
+
+TEST(ObjectObservationsReal, SameResultWithAnyThreadCount) {
+  AVLN_REQUIRE_DATA();
+  const auto one = load_three({.threads = 1});
+  const auto four = load_three({.threads = 4});
+  ASSERT_EQ(one.vocabulary(), four.vocabulary());
+  for (std::size_t s = 0; s < three_scans().size(); ++s) {
+    const auto& scan = three_scans().scan_at(s);
+    for (avln::graph::VertexId v = 0; v < scan.size(); ++v) {
+      if (!scan.included(v)) continue;
+      ASSERT_EQ(one.views(scan.name(), scan.viewpoint_id(v)), four.views(scan.name(), scan.viewpoint_id(v)));
+    }
+  }
+}
+
 }  // namespace

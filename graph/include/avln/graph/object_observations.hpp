@@ -1,8 +1,7 @@
 // Observations from the REVERIE object annotations (one `<scan>_<viewpoint>.json` per viewpoint in a
 // BBox folder, r2r-conventions 7): per view a bag of object words, each weighted by how much of the
 // 640x480 view image its 2-D box covers.
-// Usage: auto objects = avln::graph::ObjectObservations::load("data/BBox", scans, {.normalisation =
-// Normalisation::l1});
+// Usage: auto objects = avln::graph::ObjectObservations::load("data/BBox", scans);
 //        FeatureMatrix m = objects.views("2t7WUuJeko7", "cc34e917...");  // 36 x vocabulary size
 //
 // Encoding. An object name is split at '#' into words (empty pieces dropped, other characters kept:
@@ -64,11 +63,13 @@ class ObjectObservations : public Observations {
   std::size_t size() const noexcept { return row_offsets_.size() - 1; }
   std::size_t missing() const noexcept { return missing_; }
 
- private:
+  // A stored non-zero value (public for the loader's helpers; not part of the interface).
   struct Entry {
     std::uint32_t position;  // view * dim + dimension
     float value;
   };
+
+ private:
   std::size_t row(std::string_view scan, std::string_view viewpoint) const;
 
   std::filesystem::path dir_;
