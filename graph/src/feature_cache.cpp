@@ -52,6 +52,16 @@ std::string row_key(std::string_view scan, std::string_view viewpoint) {
   return key;
 }
 
+// Every half's float value (256 KiB): a lookup is faster than converting bit by bit.
+const std::vector<float>& half_table() {
+  static const std::vector<float> table = [] {
+    std::vector<float> t(65536);
+    for (std::size_t h = 0; h < t.size(); ++h) t[h] = half_to_float(static_cast<std::uint16_t>(h));
+    return t;
+  }();
+  return table;
+}
+
 template <class T>
 void append_bytes(std::string& out, const T& value) {
   out.append(reinterpret_cast<const char*>(&value), sizeof(T));
@@ -233,10 +243,11 @@ void FeatureCache::copy_views(std::string_view scan, std::string_view viewpoint,
     std::memcpy(out.data(), data, out.size_bytes());
     return;
   }
+  const float* table = half_table().data();
   for (std::size_t i = 0; i < out.size(); ++i) {
     std::uint16_t half;
     std::memcpy(&half, data + 2 * i, sizeof(half));
-    out[i] = half_to_float(half);
+    out[i] = table[half];
   }
 }
 
