@@ -13,5 +13,6 @@ void add_baseline_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
+void add_observations_command(CLI::App& app);
 
 }  // namespace avln::cli

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   avln::cli::add_demo_command(app);
   avln::cli::add_eval_command(app);
   avln::cli::add_synth_command(app);
+  avln::cli::add_observations_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
