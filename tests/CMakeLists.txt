@@ -20,7 +20,10 @@ function(avln_add_test_suite layer)
   add_executable(${layer}_tests ${sources})
   target_compile_options(${layer}_tests PRIVATE ${AVLN_WARNINGS} -Wno-conversion)
   target_link_libraries(${layer}_tests PRIVATE avln_test_support GTest::gtest_main rapidcheck_gtest avln_internal ${ARGN})
-  gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+  # One ctest entry per executable: each process loads the real scans once (per-case discovery
+  # would start hundreds of processes that each reload them).
+  add_test(NAME ${layer} COMMAND ${layer}_tests --gtest_brief=1)
+  set_tests_properties(${layer} PROPERTIES LABELS ${layer} TIMEOUT 900)
 endfunction()
 
 avln_add_test_suite(graph)

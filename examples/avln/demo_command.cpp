@@ -5,6 +5,7 @@
 #include <avln/evaluation/results.hpp>
 #include <avln/graph/dataset.hpp>
 #include <avln/graph/graph_stats.hpp>
+#include <avln/graph/synthetic_world.hpp>
 #include <avln/planners/baseline_agents.hpp>
 
 #include <cstdio>
@@ -34,11 +35,17 @@ void print_world(const graph::ScanSet& scans) {
 void run_demo(const DemoOptions& o) {
   const std::filesystem::path out = o.out;
   const std::filesystem::path world = o.world.empty() ? out / "world" : std::filesystem::path(o.world);
+  if (o.world.empty() && !std::filesystem::exists(world / "connectivity" / "scans.txt")) {
+    const auto synthetic = graph::SyntheticWorld::generate({});
+    synthetic.write(world);
+    std::printf("generated the default synthetic world (seed %llu) in %s\n",
+                static_cast<unsigned long long>(graph::SyntheticWorldOptions{}.seed), world.string().c_str());
+  }
   const auto scans = graph::ScanSet::load(world / "connectivity");
   print_world(scans);
   std::vector<evaluation::ComparisonRow> rows;
   for (const std::string split : {"val_seen", "val_unseen"}) {
-    const auto file = world / ("R2R_" + split + ".json");
+    const auto file = world / "R2R" / ("R2R_" + split + ".json");
     if (!std::filesystem::exists(file)) continue;
     const auto dataset = graph::Dataset::load(file);
     dataset.validate(scans);
@@ -60,7 +67,7 @@ void add_demo_command(CLI::App& app) {
   auto options = std::make_shared<DemoOptions>();
   auto* cmd = app.add_subcommand("demo", "main job: baselines and evaluation on the embedded synthetic world");
   cmd->add_option("--out", options->out, "output folder (world, results)");
-  cmd->add_option("--world", options->world, "use this world folder (connectivity/, R2R_*.json) instead");
+  cmd->add_option("--world", options->world, "use this world folder (connectivity/, R2R/R2R_*.json) instead");
   cmd->add_option("--seed", options->seed, "seed of the random agent");
   cmd->callback([options] { run_demo(*options); });
 }
