@@ -115,8 +115,9 @@ class Describer {
   }
 
   std::string render(Random& rng) const {
-    const double keep_pass = rng.uniform(0.1, 0.8);
-    const double keep_turn = rng.uniform(0.5, 1.0);
+    const double keep_pass = rng.uniform(0.1, 0.7);
+    const int most_passes = rng.between(1, 2);
+    const double keep_turn = rng.uniform(0.4, 0.9);
     std::vector<std::string> clauses;
     int passes = 0;
     for (std::size_t i = 0; i < events_.size(); ++i) {
@@ -131,7 +132,20 @@ class Describer {
           clauses.push_back(turn(e.what, rng));
           break;
         case Kind::Exit:
-          if (i + 1 < events_.size() && events_[i + 1].kind == Kind::Enter) {
+          if (i + 2 < events_.size() && events_[i + 1].kind == Kind::Turn &&
+              events_[i + 2].kind == Kind::Enter) {
+            const Event& next = events_[i + 2];
+            const std::string into = (next.other ? "the other " : "the ") + next.what;
+            const std::string& side = events_[i + 1].what;
+            clauses.push_back(
+                side == "around"
+                    ? "leave the " + e.what + ", turn around and go into " + into
+                    : rng.pick(std::vector<std::string>{
+                          "exit the " + e.what + " and turn " + side + " into " + into,
+                          "leave the " + e.what + " and go " + side + " into " + into,
+                          "walk out of the " + e.what + " and take a " + side + " into " + into}));
+            i += 2;
+          } else if (i + 1 < events_.size() && events_[i + 1].kind == Kind::Enter) {
             const Event& next = events_[i + 1];
             const std::string into = (next.other ? "the other " : "the ") + next.what;
             clauses.push_back(rng.pick(std::vector<std::string>{
@@ -159,7 +173,7 @@ class Describer {
                                                                  "take the stairs down", "head downstairs"}));
           break;
         case Kind::Pass:
-          if (passes >= 2 || !rng.chance(keep_pass)) break;
+          if (passes >= most_passes || !rng.chance(keep_pass)) break;
           ++passes;
           clauses.push_back(rng.pick(std::vector<std::string>{
               "walk past the " + e.what, "go past the " + e.what, "pass the " + e.what,
@@ -198,12 +212,12 @@ class Describer {
           verb + " next to the " + goal_.landmark, verb + " by the " + goal_.landmark,
           verb + " in front of the " + goal_.landmark, verb + " near the " + goal_.landmark,
           verb + " when you reach the " + goal_.landmark});
-      if (!goal_.room.empty() && rng.chance(0.4)) out += " in the " + goal_.room;
+      if (!goal_.room.empty() && rng.chance(0.3)) out += " in the " + goal_.room;
       return out;
     }
     return rng.pick(std::vector<std::string>{verb + " in the " + goal_.room,
                                              verb + " inside the " + goal_.room,
-                                             verb + " once you are in the " + goal_.room});
+                                             "stop once you are in the " + goal_.room});
   }
 
   static std::string join(const std::vector<std::string>& clauses, Random& rng) {

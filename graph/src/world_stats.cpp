@@ -1,9 +1,10 @@
 #include <algorithm>
 #include <avln/detail/json.hpp>
+#include <avln/graph/dataset.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/graph/scan_set.hpp>
+#include <avln/graph/tokenizer.hpp>
 #include <avln/graph/world_stats.hpp>
-#include <cctype>
 #include <set>
 
 namespace avln::graph {
@@ -26,37 +27,25 @@ double quantile(const std::vector<double>& v, double q) {
 
 SplitStats read_split(const std::filesystem::path& file, const std::string& split,
                       std::set<std::string>& vocabulary) {
-  const std::string source = file.string();
-  const std::string text = read_text_file(file);
-  simdjson::dom::parser parser;
-  auto root = detail::parse_json(parser, text, source);
+  const Dataset data = Dataset::load(file);
   SplitStats s;
   s.split = split;
   std::set<std::string> scans;
-  std::size_t k = 0;
-  for (auto entry : detail::array(root, source, "top level")) {
-    const std::string item = fmt::format("record #{}", k++);
-    auto obj = detail::object(entry, source, item);
-    scans.insert(detail::string(detail::field(obj, "scan", source, item), source, item + ".scan"));
-    const auto path = detail::array(detail::field(obj, "path", source, item), source, item + ".path");
-    if (path.size() == 0) detail::fail(source, item + ".path", "empty path");
-    if (path.size() > 1) ++s.edges_per_path[path.size() - 1];
-    if (detail::has_field(obj, "distance"))
-      s.distances.push_back(detail::number(obj["distance"], source, item + ".distance"));
-    std::size_t j = 0;
-    for (auto instruction :
-         detail::array(detail::field(obj, "instructions", source, item), source, item + ".instructions")) {
-      const auto words = instruction_words(
-          detail::string(instruction, source, fmt::format("{}.instructions[{}]", item, j++)));
-      s.words.push_back(static_cast<double>(words.size()));
-      vocabulary.insert(words.begin(), words.end());
+  for (const PathRecord& r : data.paths()) {
+    scans.insert(r.scan);
+    if (r.path.size() > 1) ++s.edges_per_path[r.path.size() - 1];
+    if (r.distance) s.distances.push_back(*r.distance);
+    for (const std::string& instruction : r.instructions) {
+      const auto tokens = split_sentence(instruction);
+      s.tokens.push_back(static_cast<double>(tokens.size()));
+      vocabulary.insert(tokens.begin(), tokens.end());
     }
-    ++s.paths;
   }
-  s.instructions = s.words.size();
+  s.paths = data.paths().size();
+  s.instructions = s.tokens.size();
   s.scans = scans.size();
   std::sort(s.distances.begin(), s.distances.end());
-  std::sort(s.words.begin(), s.words.end());
+  std::sort(s.tokens.begin(), s.tokens.end());
   return s;
 }
 
@@ -88,21 +77,6 @@ void read_bbox(const std::filesystem::path& dir, WorldStats& stats) {
 }
 
 }  // namespace
-
-std::vector<std::string> instruction_words(const std::string& text) {
-  std::vector<std::string> out;
-  std::string word;
-  for (char c : text) {
-    if (std::isalnum(static_cast<unsigned char>(c))) {
-      word += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    } else if (!word.empty()) {
-      out.push_back(std::move(word));
-      word.clear();
-    }
-  }
-  if (!word.empty()) out.push_back(std::move(word));
-  return out;
-}
 
 WorldStats compute_world_stats(const std::filesystem::path& dir) {
   WorldStats stats;
@@ -165,9 +139,9 @@ std::string format_world_stats(const std::vector<std::pair<std::string, WorldSta
       return x ? fmt::format("{} / {} / {}", x->paths, x->instructions, x->scans) : std::string("-");
     });
     if (split == "test") {
-      row(split + " words/instr min/med/mean/max", [&](const WorldStats& s) {
+      row(split + " tokens/instr min/med/mean/max", [&](const WorldStats& s) {
         const SplitStats* x = find(s);
-        return x ? five(x->words) : std::string("-");
+        return x ? five(x->tokens) : std::string("-");
       });
       continue;
     }
@@ -183,12 +157,12 @@ std::string format_world_stats(const std::vector<std::pair<std::string, WorldSta
       const SplitStats* x = find(s);
       return x ? five(x->distances) : std::string("-");
     });
-    row(split + " words/instr min/med/mean/max", [&](const WorldStats& s) {
+    row(split + " tokens/instr min/med/mean/max", [&](const WorldStats& s) {
       const SplitStats* x = find(s);
-      return x ? five(x->words) : std::string("-");
+      return x ? five(x->tokens) : std::string("-");
     });
   }
-  row("vocabulary (words)", [](const WorldStats& s) { return fmt::format("{}", s.vocabulary); });
+  row("vocabulary (tokens)", [](const WorldStats& s) { return fmt::format("{}", s.vocabulary); });
   row("BBox files", [](const WorldStats& s) { return fmt::format("{}", s.bbox_files); });
   row("objects per viewpoint", [](const WorldStats& s) {
     return fmt::format(

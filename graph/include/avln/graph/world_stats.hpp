@@ -1,6 +1,6 @@
 // Statistics of a data folder in the shared layout (connectivity/, R2R/R2R_<split>.json, BBox/), to
 // compare a synthetic world with the real data: viewpoints per scan, degrees, edge lengths, path
-// edges and lengths, instruction lengths in words, vocabulary, objects per viewpoint.
+// edges and lengths, instruction lengths in tokens (the R2R tokenizer), vocabulary, objects per viewpoint.
 // Usage: auto stats = avln::graph::compute_world_stats("../shared/data");
 //        std::cout << avln::graph::format_world_stats({{"real", real}, {"synthetic", synthetic}});
 #pragma once
@@ -21,7 +21,7 @@ struct SplitStats {
   std::size_t scans = 0;
   std::map<std::size_t, std::size_t> edges_per_path;  // path edges -> paths (records with a goal)
   std::vector<double> distances;                      // `distance` fields, sorted
-  std::vector<double> words;                          // words per instruction, sorted
+  std::vector<double> tokens;                         // tokens per instruction (split_sentence), sorted
 };
 
 struct WorldStats {
@@ -35,9 +35,6 @@ struct WorldStats {
   std::size_t visible_entries = 0;  // of these, seen in at least one view
   std::size_t object_names = 0;     // distinct names
 };
-
-// Words of an instruction: maximal runs of letters and digits, lowercased.
-std::vector<std::string> instruction_words(const std::string& text);
 
 // Reads `dir`; connectivity/ is required, R2R/ and BBox/ are used when present. Throws graph::Error
 // naming the file and item on bad input.
