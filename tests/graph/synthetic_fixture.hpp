@@ -1,0 +1,49 @@
+// The default synthetic world, generated once per test process and written to a temp folder.
+// Usage: const auto& w = avln::test::default_world(); ScanSet::load(w.dir / "connectivity");
+#pragma once
+
+#include <simdjson.h>
+
+#include <avln/graph/synthetic_world.hpp>
+#include <filesystem>
+#include <string>
+
+#include "test_data.hpp"
+
+namespace avln::test {
+
+struct WrittenWorld {
+  graph::SyntheticWorld world;
+  std::filesystem::path dir;
+};
+
+inline const WrittenWorld& default_world() {
+  static const WrittenWorld written = [] {
+    WrittenWorld w{graph::SyntheticWorld::generate({}), temp_dir("synthetic-default")};
+    w.world.write(w.dir);
+    return w;
+  }();
+  return written;
+}
+
+// A small world for properties over seeds (two houses, one held out, few paths).
+inline graph::SyntheticWorldOptions small_world(std::uint64_t seed) {
+  graph::SyntheticWorldOptions o;
+  o.seed = seed;
+  o.houses = 2;
+  o.unseen_houses = 1;
+  o.train_paths_per_house = 3;
+  o.val_seen_paths_per_house = 1;
+  o.val_unseen_paths_per_house = 2;
+  o.test_paths_per_house = 1;
+  o.two_floor_fraction = 0.5;
+  return o;
+}
+
+// Parses one of a world's files with simdjson (the parser must outlive the element).
+inline simdjson::dom::element parse_file(simdjson::dom::parser& parser, const graph::SyntheticWorld& world,
+                                         const std::string& relative) {
+  return parser.parse(world.files().at(relative));
+}
+
+}  // namespace avln::test
