@@ -86,10 +86,9 @@ std::vector<SharedWall> shared_walls(const House& house, int level) {
   return out;
 }
 
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[static_cast<std::size_t>(x)] != x)
-    x = parent[static_cast<std::size_t>(x)] =
-        parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+// Union-find root with path halving.
+std::size_t find_root(std::vector<std::size_t>& parent, std::size_t x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
   return x;
 }
 
@@ -97,18 +96,18 @@ int find_root(std::vector<int>& parent, int x) {
 bool add_doors(House& house, int level, Random& rng) {
   auto walls = shared_walls(house, level);
   rng.shuffle(walls);
-  std::vector<int> parent(house.rooms.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  std::vector<int> room_doors(house.rooms.size(), 0);
+  std::vector<std::size_t> parent(house.rooms.size());
+  std::iota(parent.begin(), parent.end(), std::size_t{0});
   int level_rooms = 0;
   for (const Room& r : house.rooms) level_rooms += r.level == level ? 1 : 0;
   int joined = 1;
   for (const SharedWall& w : walls) {
-    const int ra = find_root(parent, w.a), rb = find_root(parent, w.b);
+    const std::size_t ra = find_root(parent, static_cast<std::size_t>(w.a));
+    const std::size_t rb = find_root(parent, static_cast<std::size_t>(w.b));
     const bool tree = ra != rb;
     if (!tree && !rng.chance(0.3)) continue;
     if (tree) {
-      parent[static_cast<std::size_t>(ra)] = rb;
+      parent[ra] = rb;
       ++joined;
     }
     const double along = rng.uniform(w.lo + 0.7, w.hi - 0.7);

@@ -233,6 +233,12 @@ TEST(SyntheticWorld, GeometryHasWallsRoomsAndDoorsAroundTheViewpoints) {
     }
     EXPECT_GE(walls.size(), 4u);
     EXPECT_GE(root["doors"].get_array().size(), rooms.size() - root["floors"].get_array().size());
+    // Ambiguity: some room has two doors out.
+    std::map<int64_t, int> doors_of;
+    for (auto door : root["doors"].get_array())
+      for (auto room : door["rooms"].get_array()) ++doors_of[int64_t(room)];
+    EXPECT_TRUE(std::any_of(doors_of.begin(), doors_of.end(), [](const auto& d) { return d.second >= 2; }))
+        << scan.name();
     // Ambiguity: some kind appears twice.
     EXPECT_TRUE(std::any_of(kinds.begin(), kinds.end(), [](const auto& k) { return k.second >= 2; }))
         << scan.name();
