@@ -22,7 +22,7 @@ struct Event {
 
 struct Goal {
   std::string landmark;  // object text, or empty
-  std::string room;      // room kind, or empty
+  std::string room;      // room kind ("other <kind>" for a second room of the kind just left), or empty
   bool doorway = false;
 };
 
@@ -110,7 +110,9 @@ class Describer {
     if (goal.place == Place::Room) goal_.room = kind(goal.where);
     if (goal_.doorway) {
       const Door& d = house.doors[static_cast<std::size_t>(goal.where)];
-      goal_.room = kind(d.room_a == left_ ? d.room_b : d.room_a);
+      const int ahead = d.room_a == left_ ? d.room_b : d.room_a;
+      goal_.room = kind(ahead);
+      if (left_ >= 0 && ahead != left_ && kind(left_) == goal_.room) goal_.room = "other " + goal_.room;
     }
   }
 
