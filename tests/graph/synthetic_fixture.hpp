@@ -3,6 +3,7 @@
 #pragma once
 
 #include <simdjson.h>
+#include <unistd.h>
 
 #include <avln/graph/synthetic_world.hpp>
 #include <filesystem>
@@ -12,17 +13,21 @@
 
 namespace avln::test {
 
+// Written to a folder of this process (ctest runs tests in parallel processes), removed at exit.
 struct WrittenWorld {
   graph::SyntheticWorld world;
   std::filesystem::path dir;
+  ~WrittenWorld() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir, ignored);
+  }
 };
 
 inline const WrittenWorld& default_world() {
-  static const WrittenWorld written = [] {
-    WrittenWorld w{graph::SyntheticWorld::generate({}), temp_dir("synthetic-default")};
-    w.world.write(w.dir);
-    return w;
-  }();
+  static const WrittenWorld written{graph::SyntheticWorld::generate({}),
+                                    temp_dir("synthetic-default-" + std::to_string(::getpid()))};
+  static const bool once = (written.world.write(written.dir), true);
+  (void)once;
   return written;
 }
 
