@@ -118,8 +118,8 @@ class Describer {
 
   std::string render(Random& rng) const {
     const double keep_pass = rng.uniform(0.1, 0.7);
-    const int most_passes = rng.between(1, 2);
-    const double keep_turn = rng.uniform(0.4, 0.9);
+    const int most_passes = rng.between(0, 2);
+    const double keep_turn = rng.uniform(0.3, 0.8);
     std::vector<std::string> clauses;
     int passes = 0;
     for (std::size_t i = 0; i < events_.size(); ++i) {
@@ -162,6 +162,17 @@ class Describer {
           break;
         case Kind::Enter: {
           const std::string room = (e.other ? "the other " : "the ") + e.what;
+          if (i + 2 < events_.size() && events_[i + 1].kind == Kind::Exit &&
+              events_[i + 2].kind == Kind::Enter) {
+            // Straight through a room: "walk through the hallway into the kitchen".
+            const Event& next = events_[i + 2];
+            const std::string into = (next.other ? "the other " : "the ") + next.what;
+            clauses.push_back(rng.pick(std::vector<std::string>{"walk through " + room + " into " + into,
+                                                                "go through " + room + " to " + into,
+                                                                "cross " + room + " into " + into}));
+            i += 2;
+            break;
+          }
           clauses.push_back(rng.pick(std::vector<std::string>{"enter " + room, "walk into " + room,
                                                               "go into " + room, "head into " + room,
                                                               "step into " + room, "continue into " + room}));
