@@ -8,4 +8,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/avlnConfigVersion.c
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/avlnConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/avlnConfigVersion.cmake
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/AvlnOmpl.cmake
         DESTINATION ${AVLN_CMAKE_DIR})

@@ -1,6 +1,6 @@
 avln_add_library(graph
   DEPENDS Eigen3::Eigen Boost::headers
-  PRIVATE_DEPENDS simdjson::simdjson fmt::fmt ZLIB::ZLIB)
+  PRIVATE_DEPENDS simdjson::simdjson fmt::fmt ZLIB::ZLIB octomap)
 target_include_directories(avln_graph PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
 # Internal helpers (JSON reading/writing) shared with the other layers; not installed.
 add_library(avln_internal INTERFACE)

@@ -1,1 +1,1 @@
-avln_add_library(planners DEPENDS avln::graph PRIVATE_DEPENDS avln_internal)
+avln_add_library(planners DEPENDS avln::graph ompl::ompl PRIVATE_DEPENDS avln_internal)
