@@ -144,10 +144,10 @@ OmplPath OmplPlanner::plan(graph::VertexId from, graph::VertexId to) const {
       ob::PlannerTerminationCondition([&checks, max_checks] { return ++checks > max_checks; }));
   if (planner->solve(ptc) != ob::PlannerStatus::EXACT_SOLUTION) return {};
 
-  const auto* solution = problem->getSolutionPath()->as<og::PathGeometric>();
+  const auto& solution = *problem->getSolutionPath()->as<og::PathGeometric>();
   std::vector<Eigen::Vector3d> waypoints;
-  for (const ob::State* state : solution->getStates()) {
-    const Eigen::Vector3d p = point_of(state);
+  for (unsigned i = 0; i < solution.getStateCount(); ++i) {
+    const Eigen::Vector3d p = point_of(solution.getState(i));
     if (waypoints.empty() || p != waypoints.back()) waypoints.push_back(p);
   }
   if (options_.shortcut) waypoints = shortcut(map_, waypoints);

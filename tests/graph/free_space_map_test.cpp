@@ -119,12 +119,14 @@ TEST(FreeSpaceMap, SweepsFromCameraDownToTheFloor) {
   EXPECT_EQ(map.first_blocked_segment(shortcut), std::optional<std::size_t>(0));
 }
 
+// A point within radius - half a voxel diagonal (0.25 - 0.087 m) of the swept quadrilateral lies in a voxel
+// whose centre is within the radius: it is free.
 RC_GTEST_PROP(FreeSpaceMapProperty, EveryPointOfTheSweptBodyIsFree, ()) {
   static const Scan scan = line_scan();
   static const FreeSpaceMap map = FreeSpaceMap::build(scan);
   const double t = *rc::gen::inRange(0, 1001) / 1000.0;
   const double s = *rc::gen::inRange(0, 1001) / 1000.0;
-  const double side = *rc::gen::inRange(-250, 251) / 1000.0;
+  const double side = *rc::gen::inRange(-160, 161) / 1000.0;
   const bool second_edge = *rc::gen::arbitrary<bool>();
   const Eigen::Vector3d a = scan.position(second_edge ? 1 : 0);
   const Eigen::Vector3d b = scan.position(second_edge ? 2 : 1);

@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <ompl/base/PlannerDataGraph.h>
 #include <ompl/util/Console.h>
