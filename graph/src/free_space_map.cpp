@@ -6,6 +6,7 @@
 #include <avln/graph/free_space_map.hpp>
 #include <avln/graph/io.hpp>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 #include <limits>
 #include <sstream>
@@ -54,6 +55,14 @@ class SweptQuad {
   Eigen::Vector2d column(double x, double y) const {
     const Eigen::Vector2d rel = Eigen::Vector2d(x, y) - a_;
     return {rel.dot(dir_), std::abs(rel.x() * dir_.y() - rel.y() * dir_.x())};
+  }
+
+  // Middle of the quadrilateral's vertical extent above the nearest point of the segment to the column.
+  double middle_height(const Eigen::Vector2d& column) const {
+    const double t = length_ > 1e-12 ? std::clamp(column.x() / length_, 0.0, 1.0) : 0.5;
+    const double top = corners_[0].y() + t * (corners_[1].y() - corners_[0].y());
+    const double bottom = corners_[3].y() + t * (corners_[2].y() - corners_[3].y());
+    return (top + bottom) / 2;
   }
 
   double distance(const Eigen::Vector2d& column, double z) const {
@@ -115,9 +124,19 @@ class MapBuilder {
         k[1] = static_cast<octomap::key_type>(y);
         const Eigen::Vector2d column = quad.column(tree_->keyToCoord(k[0]), tree_->keyToCoord(k[1]));
         if (column.y() > r) continue;
-        for (unsigned z = kl[2]; z <= kh[2]; ++z) {
+        // The free voxels of a column form one run (the swept body is convex) around the body's middle
+        // height; the voxel holding that height and the one below it may fall just outside.
+        const unsigned middle =
+            std::clamp<unsigned>(tree_->coordToKey(quad.middle_height(column)), kl[2], kh[2]);
+        auto visit = [&](unsigned z) {
           k[2] = static_cast<octomap::key_type>(z);
-          if (quad.distance(column, tree_->keyToCoord(k[2])) <= r) free_.insert(k);
+          const bool inside = quad.distance(column, tree_->keyToCoord(k[2])) <= r;
+          if (inside) free_.push_back(pack(k));
+          return inside;
+        };
+        for (unsigned z = middle; z <= kh[2] && (visit(z) || z == middle); ++z) {
+        }
+        for (unsigned z = middle; z-- > kl[2] && (visit(z) || z + 1 == middle);) {
         }
       }
     }
@@ -134,16 +153,23 @@ class MapBuilder {
           k[0] = static_cast<octomap::key_type>(x);
           k[1] = static_cast<octomap::key_type>(y);
           k[2] = static_cast<octomap::key_type>(z);
-          occupied_.insert(k);
+          occupied_.push_back(pack(k));
         }
   }
 
   std::unique_ptr<octomap::OcTree> finish() {
+    for (auto* keys : {&free_, &occupied_}) {
+      std::sort(keys->begin(), keys->end());
+      keys->erase(std::unique(keys->begin(), keys->end()), keys->end());
+    }
     const float free_log = tree_->getClampingThresMinLog();
     const float occupied_log = tree_->getClampingThresMaxLog();
-    for (const auto& k : free_)
-      if (!occupied_.count(k)) tree_->setNodeValue(k, free_log, true);
-    for (const auto& k : occupied_) tree_->setNodeValue(k, occupied_log, true);
+    auto occupied = occupied_.begin();
+    for (std::uint64_t k : free_) {
+      while (occupied != occupied_.end() && *occupied < k) ++occupied;
+      if (occupied == occupied_.end() || *occupied != k) tree_->setNodeValue(unpack(k), free_log, true);
+    }
+    for (std::uint64_t k : occupied_) tree_->setNodeValue(unpack(k), occupied_log, true);
     tree_->updateInnerOccupancy();
     tree_->prune();
     return std::move(tree_);
@@ -161,8 +187,17 @@ class MapBuilder {
   const Scan& scan_;
   const FreeSpaceOptions& options_;
   std::unique_ptr<octomap::OcTree> tree_;
-  octomap::KeySet free_;
-  octomap::KeySet occupied_;
+  // Voxel keys packed into 48 bits (x, y, z), collected then sorted and deduplicated.
+  static std::uint64_t pack(const octomap::OcTreeKey& k) {
+    return (std::uint64_t{k[0]} << 32) | (std::uint64_t{k[1]} << 16) | std::uint64_t{k[2]};
+  }
+  static octomap::OcTreeKey unpack(std::uint64_t k) {
+    return {static_cast<octomap::key_type>(k >> 32), static_cast<octomap::key_type>((k >> 16) & 0xffff),
+            static_cast<octomap::key_type>(k & 0xffff)};
+  }
+
+  std::vector<std::uint64_t> free_;
+  std::vector<std::uint64_t> occupied_;
 };
 
 void check_options(const Scan& scan, const FreeSpaceOptions& options) {
