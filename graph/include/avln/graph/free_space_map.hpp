@@ -58,6 +58,8 @@ class FreeSpaceMap {
   // extra_rays, or a degenerate box.
   static FreeSpaceMap build(const Scan& scan, const FreeSpaceOptions& options = {});
   // Reads an OctoMap .ot file (.ot.gz too) written by save(). Throws graph::Error naming the file.
+  // OctoMap's own messages (it writes to std::cerr) are captured into the error: std::cerr is
+  // redirected while the tree is read, so do not load while another thread writes to std::cerr.
   static FreeSpaceMap load(const std::filesystem::path& file);
   // Writes the map as an OctoMap .ot file (probabilities kept; ".gz" compresses), atomically.
   void save(const std::filesystem::path& file) const;

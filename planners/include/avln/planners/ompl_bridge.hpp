@@ -5,8 +5,10 @@
 //
 // The planner is OMPL's LazyPRM whose roadmap starts as the navigation graph (scan_planner_data);
 // states are valid when they lie in free space, motions when FreeSpaceMap::segment_free holds. It
-// returns the first path it validates (no longer than the graph's shortest path, whose edges are in
-// the roadmap), then, optionally, shortcuts it greedily through free space. The roadmap's random
+// returns the first path it validates, the shortest in its roadmap at that moment (A* with the
+// straight-line heuristic): no longer than the graph's shortest path whenever all the graph's edges
+// are free, as in a map built from the scan without occupied boxes. Then, optionally, it shortcuts
+// the path greedily through free space. The roadmap's random
 // samples come from a sampler seeded with `seed`: the same query and seed give the same path, unless
 // the time limit stops the search first.
 #pragma once
