@@ -5,10 +5,13 @@
 #include <avln/graph/error.hpp>
 #include <avln/graph/free_space_map.hpp>
 #include <avln/graph/scan.hpp>
+#include <avln/graph/shortest_paths.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,6 +36,22 @@ std::filesystem::path write_line_connectivity(const std::filesystem::path& dir) 
   return test::write_file(dir / "line_connectivity.json", kLineConnectivity);
 }
 
+// One real scan with its shortest paths, loaded once per process (faster than all 90 of real_scans()).
+struct RealScan {
+  explicit RealScan(Scan s) : scan(std::move(s)), paths(scan) {}
+  Scan scan;
+  ShortestPaths paths;
+};
+
+const RealScan& real_scan(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<RealScan>> cache;
+  auto& entry = cache[name];
+  if (!entry)
+    entry = std::make_unique<RealScan>(
+        Scan::load(test::data_dir() / "connectivity" / (name + "_connectivity.json")));
+  return *entry;
+}
+
 template <class F>
 std::string error_of(F&& f) {
   try {
@@ -48,7 +67,7 @@ const std::vector<std::string> kRealScans = {"17DRP5sb8fy", "2t7WUuJeko7", "8194
 TEST(FreeSpaceMapReal, EveryNavigationEdgeIsFree) {
   AVLN_REQUIRE_DATA();
   for (const auto& name : kRealScans) {
-    const Scan& scan = test::real_scans().scan(name);
+    const Scan& scan = real_scan(name).scan;
     const auto map = FreeSpaceMap::build(scan);
     std::size_t edges = 0;
     for (VertexId u = 0; u < scan.size(); ++u)
@@ -66,7 +85,7 @@ TEST(FreeSpaceMapReal, EveryNavigationEdgeIsFree) {
 
 TEST(FreeSpaceMapReal, FarOutsideTheBuildingIsUnknown) {
   AVLN_REQUIRE_DATA();
-  const Scan& scan = test::real_scans().scan(kRealScans[0]);
+  const Scan& scan = real_scan(kRealScans[0]).scan;
   const auto map = FreeSpaceMap::build(scan);
   const Box known = map.known_bounds();
   EXPECT_EQ(map.occupancy(known.max + Eigen::Vector3d(50, 50, 50)), Occupancy::unknown);
@@ -80,7 +99,7 @@ TEST(FreeSpaceMapReal, FarOutsideTheBuildingIsUnknown) {
 
 TEST(FreeSpaceMapReal, SaveLoadPreservesTheMap) {
   AVLN_REQUIRE_DATA();
-  const Scan& scan = test::real_scans().scan(kRealScans[1]);
+  const Scan& scan = real_scan(kRealScans[1]).scan;
   const auto map = FreeSpaceMap::build(scan);
   const auto dir = test::temp_dir("free_space_map_roundtrip");
   for (const char* file : {"map.ot", "map.ot.gz"}) {

@@ -11,6 +11,8 @@
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <boost/property_map/function_property_map.hpp>
 #include <limits>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,22 @@ class QuietOmpl : public ::testing::Environment {
 const auto* const quiet_ompl = ::testing::AddGlobalTestEnvironment(new QuietOmpl);
 
 const std::vector<std::string> kScans = {"17DRP5sb8fy", "2t7WUuJeko7", "8194nk5LbLH"};
+
+// One real scan with its shortest paths, loaded once per process (faster than all 90 of real_scans()).
+struct RealScan {
+  explicit RealScan(graph::Scan s) : scan(std::move(s)), paths(scan) {}
+  graph::Scan scan;
+  graph::ShortestPaths paths;
+};
+
+const RealScan& real_scan(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<RealScan>> cache;
+  auto& entry = cache[name];
+  if (!entry)
+    entry = std::make_unique<RealScan>(
+        graph::Scan::load(test::data_dir() / "connectivity" / (name + "_connectivity.json")));
+  return *entry;
+}
 
 template <class F>
 std::string error_of(F&& f) {
@@ -54,8 +72,8 @@ std::pair<graph::VertexId, graph::VertexId> far_pair(const graph::Scan& scan,
 TEST(OmplPlannerData, DijkstraOverTheBoostGraphMatchesShortestPaths) {
   AVLN_REQUIRE_DATA();
   for (const auto& name : kScans) {
-    const graph::Scan& scan = test::real_scans().scan(name);
-    const graph::ShortestPaths& sp = test::real_scans().paths(name);
+    const graph::Scan& scan = real_scan(name).scan;
+    const graph::ShortestPaths& sp = real_scan(name).paths;
     auto si = std::make_shared<ompl::base::SpaceInformation>(scan_state_space(scan));
     const ompl::base::PlannerDataPtr data = scan_planner_data(scan, si);
     ASSERT_EQ(data->numVertices(), scan.num_included()) << name;
@@ -92,8 +110,8 @@ TEST(OmplPlannerData, DijkstraOverTheBoostGraphMatchesShortestPaths) {
 TEST(OmplPlanner, PathBetweenFarViewpointsIsFreeAndNoLongerThanTheGraph) {
   AVLN_REQUIRE_DATA();
   for (const auto& name : kScans) {
-    const graph::Scan& scan = test::real_scans().scan(name);
-    const graph::ShortestPaths& sp = test::real_scans().paths(name);
+    const graph::Scan& scan = real_scan(name).scan;
+    const graph::ShortestPaths& sp = real_scan(name).paths;
     const auto [from, to] = far_pair(scan, sp);
     const OmplPlanner planner(scan, graph::FreeSpaceMap::build(scan));
     const OmplPath path = planner.plan(from, to);
@@ -109,8 +127,8 @@ TEST(OmplPlanner, PathBetweenFarViewpointsIsFreeAndNoLongerThanTheGraph) {
 
 TEST(OmplPlanner, WithoutShortcutsTheFirstPathIsAtMostTheGraphDistance) {
   AVLN_REQUIRE_DATA();
-  const graph::Scan& scan = test::real_scans().scan(kScans[0]);
-  const graph::ShortestPaths& sp = test::real_scans().paths(kScans[0]);
+  const graph::Scan& scan = real_scan(kScans[0]).scan;
+  const graph::ShortestPaths& sp = real_scan(kScans[0]).paths;
   const auto [from, to] = far_pair(scan, sp);
   OmplPlanOptions options;
   options.shortcut = false;
@@ -123,8 +141,8 @@ TEST(OmplPlanner, WithoutShortcutsTheFirstPathIsAtMostTheGraphDistance) {
 
 TEST(OmplPlanner, SameSeedSamePath) {
   AVLN_REQUIRE_DATA();
-  const graph::Scan& scan = test::real_scans().scan(kScans[1]);
-  const auto [from, to] = far_pair(scan, test::real_scans().paths(kScans[1]));
+  const graph::Scan& scan = real_scan(kScans[1]).scan;
+  const auto [from, to] = far_pair(scan, real_scan(kScans[1]).paths);
   const OmplPlanner planner(scan, graph::FreeSpaceMap::build(scan));
   const OmplPath first = planner.plan(from, to);
   const OmplPath second = planner.plan(from, to);
@@ -135,7 +153,7 @@ TEST(OmplPlanner, SameSeedSamePath) {
 
 TEST(OmplPlanner, SameViewpointIsAZeroLengthPath) {
   AVLN_REQUIRE_DATA();
-  const graph::Scan& scan = test::real_scans().scan(kScans[0]);
+  const graph::Scan& scan = real_scan(kScans[0]).scan;
   const OmplPlanner planner(scan, graph::FreeSpaceMap::build(scan));
   graph::VertexId v = 0;
   while (!scan.is_node(v)) ++v;
@@ -146,8 +164,8 @@ TEST(OmplPlanner, SameViewpointIsAZeroLengthPath) {
 
 TEST(OmplBridge, GraphShortestPathPolylinesAreFree) {
   AVLN_REQUIRE_DATA();
-  const graph::Scan& scan = test::real_scans().scan(kScans[2]);
-  const graph::ShortestPaths& sp = test::real_scans().paths(kScans[2]);
+  const graph::Scan& scan = real_scan(kScans[2]).scan;
+  const graph::ShortestPaths& sp = real_scan(kScans[2]).paths;
   const auto map = graph::FreeSpaceMap::build(scan);
   std::size_t checked = 0;
   for (graph::VertexId u = 0; u < scan.size(); u += 5)
@@ -164,7 +182,7 @@ TEST(OmplBridge, GraphShortestPathPolylinesAreFree) {
 
 TEST(OmplBridgeBadInput, UnknownViewpoint) {
   AVLN_REQUIRE_DATA();
-  const graph::Scan& scan = test::real_scans().scan(kScans[0]);
+  const graph::Scan& scan = real_scan(kScans[0]).scan;
   const OmplPlanner planner(scan, graph::FreeSpaceMap::build(scan));
   EXPECT_EQ(error_of([&] { planner.plan("nope", scan.viewpoint_id(0)); }),
             "17DRP5sb8fy: viewpoint nope: unknown viewpoint");
@@ -184,7 +202,7 @@ TEST(OmplBridgeBadInput, ViewpointOutsideFreeSpace) {
 
 TEST(OmplBridgeBadInput, PolylineIndexOutOfRange) {
   AVLN_REQUIRE_DATA();
-  const graph::Scan& scan = test::real_scans().scan(kScans[0]);
+  const graph::Scan& scan = real_scan(kScans[0]).scan;
   const std::vector<graph::VertexId> path = {0, 9999};
   EXPECT_EQ(error_of([&] { graph_path_polyline(scan, path); }),
             fmt::format("17DRP5sb8fy: viewpoint #9999: index out of range ({} viewpoints)", scan.size()));
@@ -192,7 +210,7 @@ TEST(OmplBridgeBadInput, PolylineIndexOutOfRange) {
 
 TEST(OmplBridgeBadInput, BadTimeLimit) {
   AVLN_REQUIRE_DATA();
-  const graph::Scan& scan = test::real_scans().scan(kScans[0]);
+  const graph::Scan& scan = real_scan(kScans[0]).scan;
   OmplPlanOptions options;
   options.time_limit = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(error_of([&] { OmplPlanner(scan, graph::FreeSpaceMap::build(scan), options); }),
@@ -201,7 +219,7 @@ TEST(OmplBridgeBadInput, BadTimeLimit) {
 
 TEST(OmplBridgeBadInput, NanPointInPolylineCheck) {
   AVLN_REQUIRE_DATA();
-  const graph::Scan& scan = test::real_scans().scan(kScans[0]);
+  const graph::Scan& scan = real_scan(kScans[0]).scan;
   const auto map = graph::FreeSpaceMap::build(scan);
   const std::vector<Eigen::Vector3d> line = {scan.position(0),
                                              {std::numeric_limits<double>::quiet_NaN(), 0, 0}};
