@@ -101,6 +101,8 @@ class SweptQuad {
 
 class MapBuilder {
  public:
+  static constexpr double kMaxBoxVoxels = 1e8;  // a box beyond a building's size is a unit error
+
   MapBuilder(const Scan& scan, const FreeSpaceOptions& options)
       : scan_(scan), options_(options), tree_(std::make_unique<octomap::OcTree>(options.resolution)) {}
 
@@ -134,10 +136,10 @@ class MapBuilder {
           if (inside) free_.push_back(pack(k));
           return inside;
         };
-        for (unsigned z = middle; z <= kh[2] && (visit(z) || z == middle); ++z) {
-        }
-        for (unsigned z = middle; z-- > kl[2] && (visit(z) || z + 1 == middle);) {
-        }
+        for (unsigned z = middle; z <= kh[2]; ++z)
+          if (!visit(z) && z != middle) break;
+        for (unsigned z = middle; z > kl[2]; --z)
+          if (!visit(z - 1) && z != middle) break;
       }
     }
   }
@@ -146,6 +148,10 @@ class MapBuilder {
     octomap::OcTreeKey kl, kh;
     if (!tree_->coordToKeyChecked(to_point(box.min), kl) || !tree_->coordToKeyChecked(to_point(box.max), kh))
       detail::fail(scan_.name(), fmt::format("occupied box #{}", i), "outside the map's coordinate range");
+    const double voxels = (kh[0] - kl[0] + 1.0) * (kh[1] - kl[1] + 1.0) * (kh[2] - kl[2] + 1.0);
+    if (voxels > kMaxBoxVoxels)
+      detail::fail(scan_.name(), fmt::format("occupied box #{}", i),
+                   fmt::format("covers {:.3g} voxels, more than {:.0e}", voxels, kMaxBoxVoxels));
     octomap::OcTreeKey k;
     for (unsigned x = kl[0]; x <= kh[0]; ++x)
       for (unsigned y = kl[1]; y <= kh[1]; ++y)

@@ -256,6 +256,13 @@ TEST(FreeSpaceMapBadInput, BoxMinAboveMax) {
             file.string() + ": boxes[0]: min[1] = 2 is above max[1] = 1");
 }
 
+TEST(FreeSpaceMapBadInput, BoxTooLarge) {
+  FreeSpaceOptions options;
+  options.occupied = {Box{Eigen::Vector3d(-1000, -1000, -10), Eigen::Vector3d(1000, 1000, 10)}};
+  const std::string message = error_of([&] { FreeSpaceMap::build(line_scan(), options); });
+  EXPECT_NE(message.find("line: occupied box #0: covers 8.04e+10 voxels, more than 1e+08"), std::string::npos) << message;
+}
+
 TEST(FreeSpaceMapBadInput, LoadNotAnOctreeFile) {
   const auto file = test::write_file(test::temp_dir("ot_bad") / "map.ot", "hello\n");
   EXPECT_EQ(error_of([&] { FreeSpaceMap::load(file); }), file.string() + ": header: not an OctoMap .ot file");
