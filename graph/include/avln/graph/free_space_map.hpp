@@ -85,9 +85,9 @@ class FreeSpaceMap {
   // Bounding box of the known (free or occupied) space.
   Box known_bounds() const;
 
+ private:
   struct Tree;  // the OctoMap tree (defined in the .cpp)
 
- private:
   FreeSpaceMap(std::string name, std::shared_ptr<const Tree> tree);
   void check_point(const Eigen::Vector3d& point) const;
 
