@@ -81,9 +81,7 @@ void check_invariants(const MemoryGraph& memory, const ShortestPaths& sp, std::m
 
 RC_GTEST_PROP(MemoryGraphProperty, RandomGraphsKeepInvariants, ()) {
   const auto seed = *rc::gen::arbitrary<std::uint64_t>();
-  const auto n = *rc::gen::inRange<std::size_t>(2, 14);
-  const auto p = *rc::gen::element(0.15, 0.3, 0.6);
-  const Scan scan = avln::test::random_scan(seed, n, p);
+  const Scan scan = *avln::test::gen_scan(14);
   const ShortestPaths sp(scan);
   MemoryGraph memory(scan);
   std::mt19937_64 rng(seed);
@@ -93,7 +91,7 @@ RC_GTEST_PROP(MemoryGraphProperty, RandomGraphsKeepInvariants, ()) {
 
 RC_GTEST_PROP(MemoryGraphProperty, CopiesAreIndependent, ()) {
   const auto seed = *rc::gen::arbitrary<std::uint64_t>();
-  const Scan scan = avln::test::random_scan(seed, 10, 0.3);
+  const Scan scan = *avln::test::gen_scan(12);
   MemoryGraph memory(scan);
   std::mt19937_64 rng(seed);
   random_observations(memory, rng, 3);

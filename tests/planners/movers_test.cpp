@@ -143,7 +143,7 @@ void check_movers(const Scan& scan, const ShortestPaths& sp, const ExplorationPl
 
 RC_GTEST_PROP(MoversProperty, RandomGraphs, ()) {
   const auto seed = *rc::gen::arbitrary<std::uint64_t>();
-  const Scan scan = avln::test::random_scan(seed, *rc::gen::inRange<std::size_t>(2, 14), 0.3);
+  const Scan scan = *avln::test::gen_scan(14);
   const ShortestPaths sp(scan);
   std::mt19937_64 rng(seed);
   const ExplorationPlan plan = random_plan(scan, rng);

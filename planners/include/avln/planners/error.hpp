@@ -1,5 +1,5 @@
-// The exception of the planners layer (movers, teacher, route sampling): one line "file: item: message".
-// Usage: throw avln::planners::Error(scan.name(), "viewpoint " + id, "not reachable in the memory graph");
+// The exception of the planners layer (teachers, baseline agents): one line naming file, item, problem.
+// Usage: throw avln::planners::Error(scan_name, "episode 1940_0", "goal unreachable");
 #pragma once
 
 #include <avln/graph/error.hpp>
