@@ -143,11 +143,11 @@ void check_movers(const Scan& scan, const ShortestPaths& sp, const ExplorationPl
 
 RC_GTEST_PROP(MoversProperty, RandomGraphs, ()) {
   const auto seed = *rc::gen::arbitrary<std::uint64_t>();
-  const Scan scan = *avln::test::gen_scan(14);
+  const Scan scan =
+      *rc::gen::suchThat(avln::test::gen_scan(14), [](const Scan& s) { return s.num_edges() > 0; });
   const ShortestPaths sp(scan);
   std::mt19937_64 rng(seed);
   const ExplorationPlan plan = random_plan(scan, rng);
-  RC_PRE(plan.start != kNoVertex);
   check_movers(scan, sp, plan);
 }
 

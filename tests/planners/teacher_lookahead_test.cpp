@@ -1,0 +1,118 @@
+// Teacher look-ahead: follows the shortest path to the goal, stops there; exploration targets.
+#include <gtest/gtest.h>
+
+#include <avln/graph/panorama.hpp>
+#include <avln/planners/error.hpp>
+#include <avln/planners/teacher_lookahead.hpp>
+#include <random>
+
+#include "test_data.hpp"
+
+namespace {
+
+using avln::graph::VertexId;
+using avln::planners::Teacher;
+
+TEST(TeacherLookahead, FollowsShortestPathsOnRealScans) {
+  AVLN_REQUIRE_DATA();
+  const auto& scans = avln::test::real_scans();
+  std::mt19937_64 rng(3);
+  int checked = 0, not_candidate = 0;
+  for (std::size_t i = 0; i < scans.size(); i += 5) {
+    const auto& scan = scans.scan_at(i);
+    const auto& sp = scans.paths_at(i);
+    const Teacher teacher(scan, sp);
+    for (int k = 0; k < 20; ++k) {
+      const auto from = static_cast<VertexId>(rng() % scan.size());
+      const auto goal = static_cast<VertexId>(rng() % scan.size());
+      if (!scan.is_node(from) || !std::isfinite(sp.distance(from, goal))) continue;
+      const int view = static_cast<int>(rng() % 36);
+      const std::size_t steps = rng() % 6;
+      std::vector<avln::planners::TeacherAction> ahead;
+      try {
+        ahead = avln::planners::teacher_lookahead(teacher, from, view, goal, steps);
+      } catch (const avln::planners::Error&) {
+        ++not_candidate;  // a vertical neighbour (reference 8 item 29) is never a candidate
+        continue;
+      }
+      const auto path = sp.path(from, goal);
+      ASSERT_EQ(ahead.size(), std::min(steps + 1, path.size()));
+      for (std::size_t s = 0; s < ahead.size(); ++s) {
+        EXPECT_EQ(ahead[s].at, path[s]);
+        EXPECT_EQ(ahead[s].is_stop(), s + 1 == path.size());
+        if (!ahead[s].is_stop()) {
+          const auto cands = avln::graph::panorama_candidates(scan, ahead[s].at, ahead[s].view);
+          EXPECT_EQ(cands[ahead[s].candidate].viewpoint, path[s + 1]);
+          if (s + 1 < ahead.size()) {
+            EXPECT_EQ(ahead[s + 1].view, cands[ahead[s].candidate].point_id);
+          }
+        }
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 300);
+  EXPECT_LE(not_candidate * 50, checked);
+}
+
+TEST(TeacherLookahead, ExplorationTargetsPointToTheGoalFromEachPosition) {
+  AVLN_REQUIRE_DATA();
+  const auto& scans = avln::test::real_scans();
+  const auto& scan = scans.scan_at(0);
+  const auto& sp = scans.paths_at(0);
+  const Teacher teacher(scan, sp);
+  std::mt19937_64 rng(5);
+  int checked = 0;
+  for (int k = 0; k < 200 && checked < 50; ++k) {
+    const auto from = static_cast<VertexId>(rng() % scan.size());
+    const auto goal = static_cast<VertexId>(rng() % scan.size());
+    if (!scan.is_node(from) || !std::isfinite(sp.distance(from, goal))) continue;
+    // Explore through random candidates for 3 hops.
+    std::vector<VertexId> walk;
+    VertexId at = from;
+    int view = 12;
+    for (int h = 0; h < 3; ++h) {
+      const auto cands = avln::graph::panorama_candidates(scan, at, view);
+      const auto& c = cands[rng() % cands.size()];
+      walk.push_back(c.viewpoint);
+      at = c.viewpoint;
+      view = c.point_id;
+    }
+    try {
+      const auto targets = avln::planners::exploration_teacher_actions(teacher, from, 12, walk, goal);
+      ASSERT_EQ(targets.size(), walk.size() + 1);
+      for (std::size_t l = 0; l < targets.size(); ++l) {
+        const VertexId pos = l == 0 ? from : walk[l - 1];
+        EXPECT_EQ(targets[l].at, pos);
+        if (targets[l].is_stop()) {
+          EXPECT_EQ(pos, goal);
+        } else {
+          const auto cands = avln::graph::panorama_candidates(scan, pos, targets[l].view);
+          EXPECT_EQ(cands[targets[l].candidate].viewpoint, teacher.next_hop(pos, goal));
+        }
+      }
+      ++checked;
+    } catch (const avln::planners::Error&) {
+    }
+  }
+  EXPECT_GE(checked, 40);
+}
+
+TEST(TeacherLookaheadErrors, ExplorationMoveNotACandidate) {
+  AVLN_REQUIRE_DATA();
+  const auto& scans = avln::test::real_scans();
+  const auto& scan = scans.scan_at(0);
+  const Teacher teacher(scan, scans.paths_at(0));
+  VertexId from = 0;
+  while (!scan.is_node(from)) ++from;
+  const std::vector<VertexId> walk{from};  // staying is no candidate
+  try {
+    (void)avln::planners::exploration_teacher_actions(teacher, from, 12, walk, from);
+    FAIL() << "expected an error";
+  } catch (const avln::planners::Error& e) {
+    EXPECT_EQ(std::string(e.what()), scan.name() + ": exploration entry 0: " + scan.viewpoint_id(from) +
+                                         " is not a candidate of " + scan.viewpoint_id(from));
+  }
+}
+
+}  // namespace
