@@ -9,5 +9,6 @@ namespace avln::cli {
 // Each lives in <name>_command.cpp. A command's callback throws avln::Error on bad input; main prints
 // the one-line message and exits 1.
 void add_graph_command(CLI::App& app);
+void add_routes_command(CLI::App& app);
 
 }  // namespace avln::cli

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   CLI::App app{"avln: vision-language navigation on navigation graphs"};
   app.require_subcommand(1);
   avln::cli::add_graph_command(app);
+  avln::cli::add_routes_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

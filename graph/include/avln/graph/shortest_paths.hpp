@@ -8,7 +8,6 @@
 #pragma once
 
 #include <avln/graph/scan.hpp>
-
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -25,6 +24,8 @@ class ShortestPaths {
   double distance(VertexId from, VertexId to) const { return dist_[index(from, to)]; }
   // Second vertex of the shortest path from -> to; `to` itself when from == to; kNoVertex if unreachable.
   VertexId next_hop(VertexId from, VertexId to) const;
+  // Vertex before `to` on path(from, to); kNoVertex when from == to or unreachable.
+  VertexId predecessor(VertexId from, VertexId to) const { return pred_[index(from, to)]; }
   // The shortest path, both ends included ([from] when from == to). Throws graph::Error if unreachable.
   std::vector<VertexId> path(VertexId from, VertexId to) const;
   // Row of distances from one source (n entries).
