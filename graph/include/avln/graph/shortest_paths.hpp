@@ -8,6 +8,7 @@
 #pragma once
 
 #include <avln/graph/scan.hpp>
+
 #include <cstdint>
 #include <limits>
 #include <vector>

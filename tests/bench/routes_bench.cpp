@@ -1,0 +1,60 @@
+// Route sampling at augmentation scale: every R2R-protocol route of the 61 train scans (~173k after
+// excluding train/val_seen), then writing them as R2R JSON. Scans and shortest paths load once, untimed.
+// Usage: AVLN_DATA=../shared/data build/tests/bench/routes_bench
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <avln/graph/scan_set.hpp>
+#include <avln/planners/route_sampler.hpp>
+
+#include "bench_data.hpp"
+
+namespace {
+
+struct TrainScans {
+  std::vector<std::string> names;
+  avln::planners::RouteExclusions exclusions;
+  avln::graph::ScanSet scans;
+};
+
+const TrainScans& train_scans() {
+  static const TrainScans data = [] {
+    const auto r2r = avln::bench::data_dir() / "R2R";
+    std::vector<std::string> names;
+    for (const auto& r : avln::planners::load_r2r_routes(r2r / "R2R_train.json"))
+      if (std::find(names.begin(), names.end(), r.scan) == names.end()) names.push_back(r.scan);
+    avln::planners::RouteExclusions ex;
+    ex.add_file(r2r / "R2R_train.json");
+    ex.add_file(r2r / "R2R_val_seen.json");
+    auto scans = avln::graph::ScanSet::load(avln::bench::data_dir() / "connectivity", names);
+    return TrainScans{names, std::move(ex), std::move(scans)};
+  }();
+  return data;
+}
+
+void BM_SampleAugmentation(benchmark::State& state) {
+  const auto& d = train_scans();
+  std::size_t routes = 0;
+  for (auto _ : state) {
+    auto sample =
+        avln::planners::sample_routes(d.scans, d.names, avln::planners::kAllRoutes, d.exclusions, {{}, 1});
+    routes = sample.routes.size();
+    benchmark::DoNotOptimize(sample.routes.data());
+  }
+  state.counters["routes"] = static_cast<double>(routes);
+}
+BENCHMARK(BM_SampleAugmentation)->Unit(benchmark::kMillisecond);
+
+void BM_SampleAndWriteJson(benchmark::State& state) {
+  const auto& d = train_scans();
+  for (auto _ : state) {
+    auto sample = avln::planners::sample_routes(d.scans, d.names, 176000, d.exclusions, {{}, 1});
+    auto json = avln::planners::routes_json(d.scans, sample.routes);
+    benchmark::DoNotOptimize(json.data());
+  }
+}
+BENCHMARK(BM_SampleAndWriteJson)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
