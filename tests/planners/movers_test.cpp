@@ -209,3 +209,40 @@ TEST(MoversErrors, ReleasedRewriteUnreachable) {
 }
 
 }  // namespace
+
+namespace {
+
+// Viewpoints of a trajectory with consecutive repeats (turns) collapsed.
+Walk viewpoints_of(const Scan& scan, const avln::graph::Trajectory& t) {
+  Walk out;
+  for (const auto& e : t)
+    if (out.empty() || scan.viewpoint_id(out.back()) != e.viewpoint) out.push_back(scan.index(e.viewpoint));
+  return out;
+}
+
+TEST(Movers, TrajectoriesRetraceTheWalksOnRealScans) {
+  AVLN_REQUIRE_DATA();
+  const auto& scans = avln::test::real_scans();
+  std::mt19937_64 rng(13);
+  for (std::size_t i = 0; i < scans.size(); i += 10) {
+    const Scan& scan = scans.scan_at(i);
+    const ShortestPaths& sp = scans.paths_at(i);
+    const avln::graph::DiscreteMotion sim(scan);
+    for (int k = 0; k < 5; ++k) {
+      const ExplorationPlan plan = random_plan(scan, rng);
+      const Walk lazy = avln::planners::lazy_walk(scan, plan.observations(), plan.stop());
+      const auto trajectory = avln::planners::walk_trajectory(sim, sp, lazy, 1.0);
+      EXPECT_EQ(viewpoints_of(scan, trajectory), lazy) << scan.name();
+      EXPECT_EQ(trajectory.front().viewpoint, scan.viewpoint_id(plan.start));
+      MemoryGraph full(scan);
+      for (VertexId v : plan.observations()) full.observe(v);
+      const Walk rewritten = avln::planners::released_lazy_rewrite(plan.raw_sequence(), full);
+      const auto t2 = avln::planners::walk_trajectory(sim, sp, rewritten, 1.0);
+      EXPECT_EQ(t2.back().viewpoint, scan.viewpoint_id(plan.stop()));
+      EXPECT_NEAR(avln::planners::walk_length(sp, viewpoints_of(scan, t2)),
+                  avln::planners::walk_length(sp, rewritten), 1e-9);
+    }
+  }
+}
+
+}  // namespace

@@ -18,9 +18,11 @@
 //   between non-adjacent viewpoints (the evaluator measures it geodesically) and repeats viewpoints.
 #pragma once
 
+#include <avln/graph/discrete_motion.hpp>
 #include <avln/graph/memory_graph.hpp>
 #include <avln/graph/scan.hpp>
 #include <avln/graph/shortest_paths.hpp>
+#include <avln/graph/trajectory.hpp>
 #include <span>
 #include <vector>
 
@@ -80,6 +82,14 @@ Walk first_visit_walk(std::span<const graph::VertexId> raw);
 
 // Trajectory length as the evaluator measures it: geodesic distances of consecutive entries summed.
 double walk_length(const graph::ShortestPaths& paths, std::span<const graph::VertexId> walk);
+
+// The walk as simulator primitives, for a results file: the start pose (new_episode(walk[0], heading, 0)),
+// then one entry per primitive, the MP shortest-path agent's turns, tilts and move toward each next
+// entry (planners::Teacher::mp_action). Repeated entries add nothing; a step between non-neighbours
+// (the released rewrite's final jump) is walked along the scan's shortest path. Throws planners::Error
+// when an entry cannot be reached.
+graph::Trajectory walk_trajectory(const graph::DiscreteMotion& sim, const graph::ShortestPaths& paths,
+                                  std::span<const graph::VertexId> walk, double heading);
 
 // True when every consecutive pair is a navigation-graph edge.
 bool is_walk(const graph::Scan& scan, std::span<const graph::VertexId> walk);
