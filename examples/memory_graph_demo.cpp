@@ -1,9 +1,9 @@
 // What an agent's memory graph holds as it walks a val_seen reference path: visited viewpoints, ghosts
 // (seen as neighbours only), edges, and the hop-count vs metric shortest paths back to the start.
 // Usage: memory_graph_demo [DATA_DIR]   (default AVLN_DATA, else ../shared/data)
+#include <avln/graph/dataset.hpp>
 #include <avln/graph/memory_graph.hpp>
 #include <avln/graph/scan_set.hpp>
-#include <avln/planners/route_sampler.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
                            : std::getenv("AVLN_DATA") ? std::getenv("AVLN_DATA")
                                                       : "../shared/data";
   try {
-    const auto episode = avln::planners::load_r2r_routes(data + "/R2R/R2R_val_seen.json").front();
+    const auto val_seen = avln::graph::Dataset::load(data + "/R2R/R2R_val_seen.json");
+    const auto& episode = val_seen.paths().front();
     const auto scans = avln::graph::ScanSet::load(data + "/connectivity", {episode.scan});
     const auto& scan = scans.scan(episode.scan);
     std::printf("scan %s, val_seen path_id %lld, %zu viewpoints on the reference path\n", scan.name().c_str(),

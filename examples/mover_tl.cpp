@@ -4,9 +4,9 @@
 // stops at the goal without exploring there. Prints the mean TL per mover and go-back / lazy.
 // Usage: mover_tl [--data DIR] [--seed N] [--rate R]   (R: fraction of steps that explore, default 1)
 #include <algorithm>
+#include <avln/graph/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/movers.hpp>
-#include <avln/planners/route_sampler.hpp>
 #include <avln/planners/seeded_random.hpp>
 #include <cstdio>
 #include <cstdlib>
@@ -57,7 +57,8 @@ int main(int argc, char** argv) {
       rate = std::stod(argv[i + 1]);
   }
   try {
-    const auto episodes = planners::load_r2r_routes(data + "/R2R/R2R_val_seen.json");
+    const auto val_seen = avln::graph::Dataset::load(data + "/R2R/R2R_val_seen.json");
+    const auto& episodes = val_seen.paths();
     std::vector<std::string> names;
     for (const auto& e : episodes)
       if (std::find(names.begin(), names.end(), e.scan) == names.end()) names.push_back(e.scan);

@@ -1,6 +1,7 @@
 // R2R-protocol route sampling on one real scan: how many start/goal pairs pass the filters, a few
 // sampled routes, and their statistics next to the scan's R2R train routes.
 // Usage: route_sampling_demo [DATA_DIR] [SCAN]   (defaults: AVLN_DATA or ../shared/data, 17DRP5sb8fy)
+#include <avln/graph/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/route_sampler.hpp>
 #include <cstdio>
@@ -17,8 +18,9 @@ int main(int argc, char** argv) {
   try {
     const auto scans = avln::graph::ScanSet::load(data + "/connectivity", {name});
     planners::RouteExclusions train;
-    std::vector<planners::R2RRoute> train_routes;
-    for (const auto& r : planners::load_r2r_routes(data + "/R2R/R2R_train.json"))
+    std::vector<avln::graph::PathRecord> train_routes;
+    const auto train_set = avln::graph::Dataset::load(data + "/R2R/R2R_train.json");
+    for (const auto& r : train_set.paths())
       if (r.scan == name) {
         train.add(r.scan, r.path.front(), r.path.back());
         train_routes.push_back(r);
@@ -34,9 +36,9 @@ int main(int argc, char** argv) {
       for (auto v : r.path) std::printf(" %s", scans.scan(name).viewpoint_id(v).substr(0, 6).c_str());
       std::printf("\n");
     }
-    std::vector<planners::R2RRoute> sampled;
+    std::vector<avln::graph::PathRecord> sampled;
     for (const auto& r : all.routes)
-      sampled.push_back({0, name, std::vector<std::string>(r.path.size()), r.heading, r.distance});
+      sampled.push_back({0, name, std::vector<std::string>(r.path.size()), r.heading, r.distance, {}});
     const planners::RouteStats stats[2] = {planners::route_stats(train_routes),
                                            planners::route_stats(sampled)};
     const char* labels[2] = {"R2R train", "all candidates"};

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <avln/graph/dataset.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/error.hpp>
@@ -33,12 +34,7 @@ struct SampleOptions {
   planners::RouteBounds bounds;
 };
 
-std::vector<std::string> scans_of_r2r(const fs::path& file) {
-  std::vector<std::string> names;
-  for (const auto& r : planners::load_r2r_routes(file))
-    if (std::find(names.begin(), names.end(), r.scan) == names.end()) names.push_back(r.scan);
-  return names;
-}
+std::vector<std::string> scans_of_r2r(const fs::path& file) { return graph::Dataset::load(file).scans(); }
 
 // "all", a text file with one scan name per line, or an R2R-format JSON file (its scans).
 std::vector<std::string> resolve_scans(const std::string& spec, const fs::path& connectivity) {
@@ -85,8 +81,7 @@ void run_stats(const std::vector<std::string>& files) {
   std::vector<planners::RouteStats> stats;
   std::set<std::size_t> edges;
   for (const auto& f : files) {
-    const auto routes = planners::load_r2r_routes(f);
-    stats.push_back(planners::route_stats(routes));
+    stats.push_back(planners::route_stats(graph::Dataset::load(f).paths()));
     for (auto [e, n] : stats.back().edges) edges.insert(e);
   }
   std::printf("%-14s", "");

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <avln/detail/json.hpp>
-#include <avln/graph/io.hpp>
 #include <avln/planners/error.hpp>
 #include <avln/planners/route_sampler.hpp>
 #include <avln/planners/seeded_random.hpp>
@@ -111,47 +110,13 @@ double round_to(double v, double scale) { return std::round(v * scale) / scale; 
 
 }  // namespace
 
-std::vector<R2RRoute> parse_r2r_routes(const std::string& json, const std::string& source) {
-  simdjson::dom::parser parser;
-  const auto root = detail::parse_json<Error>(parser, json, source);
-  std::vector<R2RRoute> out;
-  std::size_t i = 0;
-  for (auto element : detail::array<Error>(root, source, "top level")) {
-    const std::string item = fmt::format("record {}", i++);
-    const auto obj = detail::object<Error>(element, source, item);
-    R2RRoute r;
-    r.path_id =
-        detail::integer<Error>(detail::field<Error>(obj, "path_id", source, item), source, item + ".path_id");
-    const std::string named = fmt::format("path_id {}", r.path_id);
-    r.scan = detail::string<Error>(detail::field<Error>(obj, "scan", source, named), source, named + ".scan");
-    for (auto vp :
-         detail::array<Error>(detail::field<Error>(obj, "path", source, named), source, named + ".path"))
-      r.path.push_back(detail::string<Error>(vp, source, named + ".path"));
-    if (r.path.empty()) throw Error(source, named + ".path", "empty path");
-    r.heading = detail::number<Error>(detail::field<Error>(obj, "heading", source, named), source,
-                                      named + ".heading");
-    if (detail::has_field(obj, "distance"))
-      r.distance = detail::number<Error>(detail::field<Error>(obj, "distance", source, named), source,
-                                         named + ".distance");
-    if (detail::has_field(obj, "instructions"))
-      for (auto s : detail::array<Error>(detail::field<Error>(obj, "instructions", source, named), source,
-                                         named + ".instructions"))
-        (void)detail::string<Error>(s, source, named + ".instructions");
-    out.push_back(std::move(r));
-  }
-  return out;
-}
-
-std::vector<R2RRoute> load_r2r_routes(const std::filesystem::path& file) {
-  return parse_r2r_routes(graph::read_text_file(file), file.string());
-}
-
 void RouteExclusions::add(const std::string& scan, const std::string& start, const std::string& goal) {
   if (keys_.insert(route_key(scan, start, goal)).second) by_scan_[scan].push_back({start, goal});
 }
 
 void RouteExclusions::add_file(const std::filesystem::path& file) {
-  for (const R2RRoute& r : load_r2r_routes(file)) add(r.scan, r.path.front(), r.path.back());
+  for (const graph::PathRecord& r : graph::Dataset::load(file).paths())
+    add(r.scan, r.path.front(), r.path.back());
 }
 
 bool RouteExclusions::contains(const std::string& scan, const std::string& start,
@@ -242,12 +207,12 @@ std::string routes_json(const graph::ScanSet& scans, std::span<const SampledRout
   return w.take();
 }
 
-RouteStats route_stats(std::span<const R2RRoute> routes) {
+RouteStats route_stats(std::span<const graph::PathRecord> routes) {
   RouteStats s;
   s.routes = routes.size();
   std::map<std::size_t, std::size_t> edges;
   std::vector<double> lengths;
-  for (const R2RRoute& r : routes) {
+  for (const graph::PathRecord& r : routes) {
     ++edges[r.path.size() - 1];
     if (r.distance) lengths.push_back(*r.distance);
   }

@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <avln/graph/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/route_sampler.hpp>
 
@@ -20,9 +21,7 @@ struct TrainScans {
 const TrainScans& train_scans() {
   static const TrainScans data = [] {
     const auto r2r = avln::bench::data_dir() / "R2R";
-    std::vector<std::string> names;
-    for (const auto& r : avln::planners::load_r2r_routes(r2r / "R2R_train.json"))
-      if (std::find(names.begin(), names.end(), r.scan) == names.end()) names.push_back(r.scan);
+    const std::vector<std::string> names = avln::graph::Dataset::load(r2r / "R2R_train.json").scans();
     avln::planners::RouteExclusions ex;
     ex.add_file(r2r / "R2R_train.json");
     ex.add_file(r2r / "R2R_val_seen.json");

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <avln/graph/dataset.hpp>
 #include <avln/planners/error.hpp>
 #include <avln/planners/route_sampler.hpp>
 #include <cmath>
@@ -123,9 +124,11 @@ TEST(RouteSampler, SpreadFollowsFilteredYieldOfSize) {
 TEST(RouteSampler, JsonRoundTripsThroughTheR2RReader) {
   AVLN_REQUIRE_DATA();
   const auto sample = sample_routes(two_scans(), kTwo, 50, {}, {{}, 9});
-  const auto back =
-      avln::planners::parse_r2r_routes(avln::planners::routes_json(two_scans(), sample.routes, 100), "x");
+  const auto data =
+      avln::graph::Dataset::parse(avln::planners::routes_json(two_scans(), sample.routes, 100), "x");
+  const auto& back = data.paths();
   ASSERT_EQ(back.size(), 50u);
+  EXPECT_NO_THROW(data.validate(two_scans()));
   for (std::size_t i = 0; i < back.size(); ++i) {
     const auto& scan = two_scans().scan_at(sample.routes[i].scan);
     EXPECT_EQ(back[i].path_id, 100 + static_cast<long long>(i));
@@ -144,7 +147,8 @@ TEST(RouteSampler, JsonRoundTripsThroughTheR2RReader) {
 // here are the measured gap plus margin, not the 5 points / 10% aimed at.
 TEST(RouteSampler, TrainScansDistributionNearR2RTrain) {
   AVLN_REQUIRE_DATA();
-  const auto train = avln::planners::load_r2r_routes(avln::test::data_dir() / "R2R" / "R2R_train.json");
+  const auto dataset = avln::graph::Dataset::load(avln::test::data_dir() / "R2R" / "R2R_train.json");
+  const auto& train = dataset.paths();
   std::vector<std::string> names;
   RouteExclusions ex;
   for (const auto& r : train) {
@@ -154,9 +158,9 @@ TEST(RouteSampler, TrainScansDistributionNearR2RTrain) {
   const auto& scans = avln::test::real_scans();
   const auto sample = sample_routes(scans, names, 5000, ex, {{}, 1});
   ASSERT_EQ(sample.routes.size(), 5000u);
-  std::vector<avln::planners::R2RRoute> as_r2r;
+  std::vector<avln::graph::PathRecord> as_r2r;
   for (const auto& r : sample.routes) {
-    avln::planners::R2RRoute x;
+    avln::graph::PathRecord x;
     x.path.resize(r.path.size());
     x.distance = r.distance;
     as_r2r.push_back(x);
@@ -174,7 +178,7 @@ TEST(RouteSampler, TrainScansDistributionNearR2RTrain) {
 }
 
 TEST(RouteSampler, StatsHistogramAndQuartiles) {
-  std::vector<avln::planners::R2RRoute> routes(4);
+  std::vector<avln::graph::PathRecord> routes(4);
   for (std::size_t i = 0; i < 4; ++i) {
     routes[i].path.resize(i < 3 ? 5 : 7);
     routes[i].distance = static_cast<double>(i + 1);
@@ -238,16 +242,18 @@ TEST(RouteSamplerErrors, ExcludeFileNotR2RFormatNamesFileAndRecord) {
 TEST(RouteSamplerErrors, ExcludeFileNotAList) {
   const auto dir = avln::test::temp_dir("routes-bad-exclude-object");
   const auto file = avln::test::write_file(dir / "obj.json", R"({"path_id": 3})");
-  EXPECT_EQ(error_of([&] { (void)avln::planners::load_r2r_routes(file); }),
-            file.string() + ": top level: expected a JSON array");
+  RouteExclusions ex;
+  const std::string message = error_of([&] { ex.add_file(file); });
+  EXPECT_EQ(message.rfind(file.string() + ": ", 0), 0u) << message;
+  EXPECT_EQ(ex.size(), 0u);
 }
 
-TEST(RouteSamplerErrors, EmptyPathInRecord) {
-  EXPECT_EQ(error_of([] {
-              (void)avln::planners::parse_r2r_routes(
-                  R"([{"path_id": 1, "scan": "s", "path": [], "heading": 0}])", "f.json");
-            }),
-            "f.json: path_id 1.path: empty path");
+TEST(RouteSamplerErrors, EmptyPathInExcludeRecord) {
+  const auto dir = avln::test::temp_dir("routes-bad-exclude-empty");
+  const auto file =
+      avln::test::write_file(dir / "e.json", R"([{"path_id": 1, "scan": "s", "path": [], "heading": 0}])");
+  RouteExclusions ex;
+  EXPECT_EQ(error_of([&] { ex.add_file(file); }), file.string() + ": path_id 1.path: empty path");
 }
 
 }  // namespace

@@ -14,11 +14,11 @@
 // Same seed, same bytes (mt19937_64 and planners::uniform_below).
 #pragma once
 
+#include <avln/graph/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
-#include <optional>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -33,25 +33,12 @@ struct RouteBounds {
   double min_length = 5.0;  // metres
 };
 
-// One record of an R2R-format file, as far as routes go (instructions are not kept).
-struct R2RRoute {
-  long long path_id = 0;
-  std::string scan;
-  std::vector<std::string> path;
-  double heading = 0;
-  std::optional<double> distance;
-};
-
-// Parses an R2R-format JSON list (path_id, scan, path, heading required; distance, instructions
-// optional). Throws planners::Error naming the file and the record on bad input.
-std::vector<R2RRoute> parse_r2r_routes(const std::string& json, const std::string& source);
-std::vector<R2RRoute> load_r2r_routes(const std::filesystem::path& file);
-
 // (scan, start, goal) triples never to sample again.
 class RouteExclusions {
  public:
   void add(const std::string& scan, const std::string& start, const std::string& goal);
-  // Adds every record of an R2R-format file (start = path front, goal = path back).
+  // Adds every record of an R2R-format file (start = path front, goal = path back); throws
+  // graph::Error (graph::Dataset::load) naming the file and the record when it is not R2R format.
   void add_file(const std::filesystem::path& file);
   bool contains(const std::string& scan, const std::string& start, const std::string& goal) const;
   std::size_t size() const noexcept { return keys_.size(); }
@@ -103,6 +90,6 @@ struct RouteStats {
   std::size_t with_distance = 0;
   double quartiles[3] = {0, 0, 0};  // of `distance` (linear interpolation, as numpy.percentile)
 };
-RouteStats route_stats(std::span<const R2RRoute> routes);
+RouteStats route_stats(std::span<const graph::PathRecord> routes);
 
 }  // namespace avln::planners
