@@ -115,8 +115,8 @@ void RouteExclusions::add(const std::string& scan, const std::string& start, con
 }
 
 void RouteExclusions::add_file(const std::filesystem::path& file) {
-  for (const graph::PathRecord& r : graph::Dataset::load(file).paths())
-    add(r.scan, r.path.front(), r.path.back());
+  const graph::Dataset data = graph::Dataset::load(file);  // named: paths() must not outlive it
+  for (const graph::PathRecord& r : data.paths()) add(r.scan, r.path.front(), r.path.back());
 }
 
 bool RouteExclusions::contains(const std::string& scan, const std::string& start,

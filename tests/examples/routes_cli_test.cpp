@@ -40,6 +40,19 @@ TEST(RoutesCli, SampleThenStats) {
   EXPECT_NE(s.out.find("length median"), std::string::npos);
 }
 
+TEST(RoutesCli, ExcludeR2RFilesCountsTheirRoutes) {
+  AVLN_REQUIRE_DATA();
+  const auto dir = avln::test::temp_dir("routes-cli-exclude");
+  const auto r2r = avln::test::data_dir() / "R2R";
+  const auto r = run_cli({"routes", "sample", "--connectivity", connectivity(), "--scans",
+                          (r2r / "R2R_val_seen.json").string(), "--count", "10", "--exclude",
+                          (r2r / "R2R_train.json").string(), (r2r / "R2R_val_seen.json").string(), "--out",
+                          (dir / "r.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote 10 routes over 56 scans"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(5015 excluded routes,"), std::string::npos) << r.out;
+}
+
 TEST(RoutesCli, CountTooLargeWarnsAndWritesWhatExists) {
   AVLN_REQUIRE_DATA();
   const auto dir = avln::test::temp_dir("routes-cli-short");

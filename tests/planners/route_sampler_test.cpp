@@ -106,6 +106,18 @@ TEST(RouteSampler, ExcludedRoutesAreNeverSampled) {
   }
 }
 
+TEST(RouteSampler, ExclusionsFromAnR2RFile) {
+  AVLN_REQUIRE_DATA();
+  const auto file = avln::test::data_dir() / "R2R" / "R2R_val_seen.json";
+  RouteExclusions ex;
+  ex.add_file(file);
+  EXPECT_EQ(ex.size(), 340u);
+  const auto data = avln::graph::Dataset::load(file);
+  const auto& first = data.paths().front();
+  EXPECT_TRUE(ex.contains(first.scan, first.path.front(), first.path.back()));
+  EXPECT_FALSE(ex.contains(first.scan, first.path.back(), first.path.front()));
+}
+
 TEST(RouteSampler, SpreadFollowsFilteredYieldOfSize) {
   AVLN_REQUIRE_DATA();
   const auto& set = two_scans();
