@@ -10,33 +10,13 @@ import argparse
 import gzip
 import json
 import os
-import time
 
 import networkx as nx
 import numpy as np
 
+from graph_reference import load_nav_graphs, timed
+
 ERROR_MARGIN = 3.0
-
-
-def distance(pose1, pose2):
-    return ((pose1['pose'][3] - pose2['pose'][3]) ** 2 + (pose1['pose'][7] - pose2['pose'][7]) ** 2 +
-            (pose1['pose'][11] - pose2['pose'][11]) ** 2) ** 0.5
-
-
-def load_nav_graphs(directory, scans):
-    graphs = {}
-    for scan in scans:
-        with open(os.path.join(directory, '%s_connectivity.json' % scan)) as f:
-            G = nx.Graph()
-            data = json.load(f)
-            for i, item in enumerate(data):
-                if item['included']:
-                    for j, conn in enumerate(item['unobstructed']):
-                        if conn and data[j]['included']:
-                            assert data[j]['unobstructed'][i], 'Graph should be undirected'
-                            G.add_edge(item['image_id'], data[j]['image_id'], weight=distance(item, data[j]))
-            graphs[scan] = G
-    return graphs
 
 
 def ndtw(dist, reference, prediction):
@@ -71,7 +51,7 @@ class Evaluation:
         self.gt = {item['path_id']: item for item in data}
         self.instr_ids = ['%d_%d' % (item['path_id'], i) for item in data for i in range(3)]
         self.scans = sorted({item['scan'] for item in data})
-        self.graphs = load_nav_graphs(os.path.join(data_dir, 'connectivity'), self.scans)
+        self.graphs, _ = load_nav_graphs(os.path.join(data_dir, 'connectivity'), self.scans)
         self.distances = {scan: dict(nx.all_pairs_dijkstra_path_length(G)) for scan, G in self.graphs.items()}
 
     def _score_item(self, instr_id, path, scores):
@@ -131,17 +111,6 @@ class Evaluation:
         }
 
 
-def timed(label, fn, repeat):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    times.sort()
-    print('%-52s median %.4f s  min %.4f s' % (label, times[len(times) // 2], times[0]))
-    return out
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('data_dir')
@@ -161,7 +130,7 @@ def main():
     with open(split_file) as f:
         scans = sorted({item['scan'] for item in json.load(f)})
     graphs = timed('read %d connectivity JSONs + build nx graphs' % len(scans),
-                   lambda: load_nav_graphs(os.path.join(args.data_dir, 'connectivity'), scans), args.repeat)
+                   lambda: load_nav_graphs(os.path.join(args.data_dir, 'connectivity'), scans)[0], args.repeat)
     timed('all_pairs_dijkstra_path_length, %d graphs' % len(scans),
           lambda: {s: dict(nx.all_pairs_dijkstra_path_length(G)) for s, G in graphs.items()}, args.repeat)
     evaluation = timed('Evaluation init (load + APSP lengths)', lambda: Evaluation(args.data_dir, split_file),

@@ -23,6 +23,7 @@ def distance(pose1, pose2):
 
 
 def load_nav_graphs(directory, scans):
+    """The R2R utilities' graph build: {scan: nx.Graph}, {scan: image ids in file order}."""
     graphs, items = {}, {}
     for scan in scans:
         with open(os.path.join(directory, '%s_connectivity.json' % scan)) as f:
@@ -40,14 +41,14 @@ def load_nav_graphs(directory, scans):
 
 
 def timed(label, fn, repeat):
-    best, out = None, None
-    times = []
+    """Runs fn repeat times, prints the median and minimum seconds, returns the last result."""
+    times, out = [], None
     for _ in range(repeat):
         t0 = time.perf_counter()
         out = fn()
         times.append(time.perf_counter() - t0)
     times.sort()
-    print('%-44s median %.3f s  min %.3f s' % (label, times[len(times) // 2], times[0]))
+    print('%-52s median %.4f s  min %.4f s' % (label, times[len(times) // 2], times[0]))
     return out
 
 
