@@ -19,22 +19,24 @@ std::string per_item_to_json(const std::vector<EpisodeMetrics>& episodes) {
   return w.take();
 }
 
+std::vector<std::pair<std::string_view, double>> summary_means(const Summary& s) {
+  return {{"success_rate", s.success_rate},
+          {"oracle_success_rate", s.oracle_success_rate},
+          {"nav_error", s.nav_error},
+          {"oracle_error", s.oracle_error},
+          {"length", s.length},
+          {"steps", s.steps},
+          {"spl", s.spl},
+          {"ndtw", s.ndtw},
+          {"sdtw", s.sdtw},
+          {"cls", s.cls},
+          {"shortest_path_length_mean", s.shortest_path_length_mean}};
+}
+
 std::string summary_to_json(const Summary& s) {
   detail::JsonWriter w;
   w.raw("{\n ").key("num_scored").num(s.num_scored);
-  const std::pair<const char*, double> fields[] = {
-      {"success_rate", s.success_rate},
-      {"oracle_success_rate", s.oracle_success_rate},
-      {"nav_error", s.nav_error},
-      {"oracle_error", s.oracle_error},
-      {"length", s.length},
-      {"steps", s.steps},
-      {"spl", s.spl},
-      {"ndtw", s.ndtw},
-      {"sdtw", s.sdtw},
-      {"cls", s.cls},
-      {"shortest_path_length_mean", s.shortest_path_length_mean}};
-  for (const auto& [name, value] : fields) w.raw(",\n ").key(name).num(value);
+  for (const auto& [name, value] : summary_means(s)) w.raw(",\n ").key(name).num(value);
   w.raw("\n}");
   return w.take();
 }

@@ -4,18 +4,15 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <avln/detail/json.hpp>
+#include <avln/detail/parallel_for.hpp>
 #include <avln/graph/error.hpp>
 #include <avln/graph/object_observations.hpp>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <exception>
 #include <limits>
 #include <map>
-#include <mutex>
-#include <thread>
 
 namespace avln::graph {
 namespace {
@@ -192,37 +189,6 @@ void encode_row(const std::vector<RawObject>& objects, const Dimension& dimensio
   }
 }
 
-template <class F>
-void parallel_for(std::size_t n, unsigned threads, F&& body) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(n, 1)));
-  std::atomic<std::size_t> next{0};
-  std::mutex mutex;
-  std::size_t failed_at = n;
-  std::exception_ptr failure;
-  auto work = [&] {
-    simdjson::dom::parser parser;
-    std::vector<char> buffer;
-    for (std::size_t i = next++; i < n; i = next++) {
-      try {
-        body(parser, buffer, i);
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        if (i < failed_at) {  // report the first bad file in listing order, whatever the thread timing
-          failed_at = i;
-          failure = std::current_exception();
-        }
-        next = n;  // files already handed out finish; those after a failure do not matter
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
-}
-
 }  // namespace
 
 ObjectObservations ObjectObservations::load(const std::filesystem::path& dir, const ScanSet& scans,
@@ -271,12 +237,12 @@ ObjectObservations ObjectObservations::load(const std::filesystem::path& dir, co
   }
 
   std::vector<std::vector<RawObject>> parsed(rows.size());
-  parallel_for(rows.size(), encoding.threads,
-               [&](simdjson::dom::parser& parser, std::vector<char>& buffer, std::size_t r) {
-                 if (!files[r].empty())
-                   parsed[r] =
-                       parse_file(parser, buffer, files[r], rows[r].scan->viewpoint_id(rows[r].vertex));
-               });
+  detail::parallel_for<simdjson::dom::parser, std::vector<char>>(
+      rows.size(), encoding.threads,
+      [&](simdjson::dom::parser& parser, std::vector<char>& buffer, std::size_t r) {
+        if (!files[r].empty())
+          parsed[r] = parse_file(parser, buffer, files[r], rows[r].scan->viewpoint_id(rows[r].vertex));
+      });
 
   std::unordered_map<std::string_view, std::uint32_t> dimension_of;
   if (encoding.hash_dims > 0) {

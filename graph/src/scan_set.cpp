@@ -1,42 +1,14 @@
 #include <algorithm>
-#include <atomic>
+#include <avln/detail/parallel_for.hpp>
 #include <avln/graph/error.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/graph/scan_set.hpp>
-#include <exception>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 namespace avln::graph {
 namespace {
 
 const std::string kSuffix = "_connectivity.json";
-
-// Runs job(i) for i in [0, count) on up to `threads` threads; rethrows the first exception.
-template <class Job>
-void parallel_for(std::size_t count, unsigned threads, Job job) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(count, 1)));
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < count; i = next++) {
-      try {
-        job(i);
-      } catch (...) {
-        std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-}
 
 }  // namespace
 
@@ -87,7 +59,7 @@ ScanSet ScanSet::from_scans(std::vector<Scan> scans, unsigned threads) {
         throw Error("", "scan " + scans[i].name(), "loaded twice");
     set.scans_[i].scan = std::make_unique<Scan>(std::move(scans[i]));
   }
-  parallel_for(set.scans_.size(), threads, [&](std::size_t i) {
+  detail::parallel_for(set.scans_.size(), threads, [&](std::size_t i) {
     set.scans_[i].paths = std::make_unique<ShortestPaths>(*set.scans_[i].scan);
   });
   return set;

@@ -35,18 +35,9 @@ Evaluation evaluate(const std::string& agent, Variant variant, bool dedupe = tru
 }
 
 std::map<std::string, double> summary_fields(const avln::evaluation::Summary& s) {
-  return {{"num_scored", static_cast<double>(s.num_scored)},
-          {"success_rate", s.success_rate},
-          {"oracle_success_rate", s.oracle_success_rate},
-          {"nav_error", s.nav_error},
-          {"oracle_error", s.oracle_error},
-          {"length", s.length},
-          {"steps", s.steps},
-          {"spl", s.spl},
-          {"ndtw", s.ndtw},
-          {"sdtw", s.sdtw},
-          {"cls", s.cls},
-          {"shortest_path_length_mean", s.shortest_path_length_mean}};
+  std::map<std::string, double> out{{"num_scored", static_cast<double>(s.num_scored)}};
+  for (const auto& [name, value] : avln::evaluation::summary_means(s)) out.emplace(name, value);
+  return out;
 }
 
 // Parses a JSON object of numbers (one metrics file, or one per-item row).

@@ -7,6 +7,8 @@
 #include <avln/evaluation/evaluator.hpp>
 #include <filesystem>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace avln::evaluation {
@@ -16,6 +18,8 @@ std::string per_item_to_json(const std::vector<EpisodeMetrics>& episodes);
 // {"num_scored", "success_rate", "oracle_success_rate", "nav_error", "oracle_error", "length", "steps",
 //  "spl", "ndtw", "sdtw", "cls", "shortest_path_length_mean"}.
 std::string summary_to_json(const Summary& summary);
+// The summary's means under their metrics-file names, in file order (every field but num_scored).
+std::vector<std::pair<std::string_view, double>> summary_means(const Summary& summary);
 
 // Atomic writes; a ".gz" path is gzip-compressed.
 void write_per_item(const std::filesystem::path& file, const std::vector<EpisodeMetrics>& episodes);
