@@ -1,5 +1,6 @@
 // The exception every avln layer throws for bad input: what failed, in which file, for which item.
-// Usage: throw avln::graph::Error(path, "viewpoint abc", "unknown viewpoint");  // what(): "path: viewpoint abc: unknown viewpoint"
+// Usage: throw avln::graph::Error(path, "viewpoint abc", "unknown viewpoint");
+//        // what(): "path: viewpoint abc: unknown viewpoint"
 #pragma once
 
 #include <stdexcept>
@@ -7,7 +8,8 @@
 
 namespace avln {
 
-// Base of the per-layer error types. what() is one line: "<file>: <item>: <message>" (empty parts are left out).
+// Base of the per-layer error types. what() is one line: "<file>: <item>: <message>" (empty parts are
+// left out).
 class Error : public std::runtime_error {
  public:
   Error(std::string file, std::string item, const std::string& message);

@@ -1,7 +1,7 @@
 // A compact binary cache of the CNN feature TSV, memory-mapped, so that opening it takes a fraction of a
 // second and rows are read on demand. Stores float32 or float16 (half the size, error <= 2^-11 relative).
-// Usage: avln::graph::build_feature_cache("ResNet-152-imagenet.tsv", "resnet.avlnfeat", 2048,
-// FeatureType::float16);
+// Usage: using avln::graph::FeatureType;
+//        avln::graph::build_feature_cache("ResNet.tsv", "resnet.avlnfeat", 2048, FeatureType::float16);
 //        auto cache = avln::graph::FeatureCache::open("resnet.avlnfeat");
 //        FeatureMatrix m = cache.views("2t7WUuJeko7", "cc34e917...");  // 36 x 2048
 //

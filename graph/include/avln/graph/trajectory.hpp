@@ -17,10 +17,6 @@ struct TrajectoryEntry {
 
 using Trajectory = std::vector<TrajectoryEntry>;
 
-}  // namespace avln::graph
-
-namespace avln::graph {
-
 // One entry of an official-format results file: {"instr_id": ..., "trajectory": [[vp, h, e], ...]}.
 struct EpisodeResult {
   std::string instr_id;

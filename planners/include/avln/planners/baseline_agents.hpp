@@ -1,7 +1,7 @@
 // The R2R baseline agents of MP tasks/R2R/agent.py on the discrete motion model: stop, shortest path
 // (the MP teacher's primitives) and a seeded random walker, plus a batch runner in episode order.
-// Usage: auto results = avln::planners::run_baseline(avln::planners::BaselineKind::shortest, scans, episodes,
-// 1);
+// Usage: using avln::planners::BaselineKind;
+//        auto results = avln::planners::run_baseline(BaselineKind::shortest, scans, episodes, 1);
 //
 // Every agent starts at the episode's start viewpoint with the dataset heading (snapped) and elevation
 // 0, and records (viewpoint, heading, elevation) first and after every primitive except the final stop.

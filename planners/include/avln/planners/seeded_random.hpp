@@ -1,6 +1,6 @@
 // Deterministic random integers from std::mt19937_64, identical on every standard library (the
-// std distributions are not). Usage: std::mt19937_64 rng(seed); int k = avln::planners::uniform_int(rng, -11,
-// 0);
+// std distributions are not).
+// Usage: std::mt19937_64 rng(seed); int k = avln::planners::uniform_int(rng, -11, 0);
 #pragma once
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 // The shortest-path teacher: the next viewpoint toward a goal, the matching EnvDrop candidate index
 // (STOP = candidates.size()), and the Matterport (MP) teacher's low-level simulator action.
 // Usage: avln::planners::Teacher teacher(scans.scan(name), scans.paths(name));
-//        int k = teacher.candidate_index(avln::graph::panorama_candidates(scan, u, view), u, goal);
+//        std::size_t k = teacher.candidate_index(avln::graph::panorama_candidates(scan, u, view), u, goal);
 //        auto a = teacher.mp_action(sim, state, goal);  // (index, heading, elevation), (0,0,0) = stop
 #pragma once
 
