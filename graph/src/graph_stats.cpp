@@ -1,4 +1,7 @@
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <avln/graph/error.hpp>
 #include <avln/graph/graph_stats.hpp>
 #include <boost/graph/connected_components.hpp>
 #include <cmath>
@@ -10,6 +13,7 @@ double GraphStats::mean_degree() const {
 }
 
 double GraphStats::edge_length_quantile(double q) const {
+  if (!(q >= 0.0 && q <= 1.0)) throw Error(name, fmt::format("quantile {}", q), "outside [0, 1]");
   if (edge_lengths.empty()) return 0.0;
   const double pos = q * static_cast<double>(edge_lengths.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(pos));

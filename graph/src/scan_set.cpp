@@ -4,6 +4,7 @@
 #include <avln/graph/io.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <sstream>
+#include <unordered_set>
 
 namespace avln::graph {
 namespace {
@@ -37,6 +38,9 @@ ScanSet ScanSet::load(const std::filesystem::path& dir, const std::vector<std::s
                       unsigned threads) {
   std::vector<std::string> chosen = names.empty() ? list_scans(dir) : names;
   if (chosen.empty()) throw Error(dir.string(), "", "no scans to load");
+  std::unordered_set<std::string> seen;
+  for (const auto& name : chosen)
+    if (!seen.insert(name).second) throw Error(dir.string(), "scan " + name, "listed twice");
   std::vector<Scan> scans;
   scans.reserve(chosen.size());
   for (const auto& name : chosen) {

@@ -1,9 +1,12 @@
 // Bad connectivity files: each gives one graph::Error line naming the file and the item.
+#include <gtest/gtest.h>
+
 #include <avln/graph/error.hpp>
+#include <avln/graph/graph_stats.hpp>
 #include <avln/graph/scan.hpp>
 #include <avln/graph/scan_set.hpp>
-
-#include <gtest/gtest.h>
+#include <cmath>
+#include <stdexcept>
 
 #include "random_scan.hpp"
 #include "test_data.hpp"
@@ -11,6 +14,7 @@
 namespace {
 
 using avln::graph::Scan;
+using avln::graph::ShortestPaths;
 
 std::string two_viewpoints(const std::string& pose_a = "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1",
                            const std::string& unobstructed_b = "true,false") {
@@ -37,7 +41,9 @@ TEST(ScanBadInput, ValidTwoViewpointFileParses) {
   EXPECT_DOUBLE_EQ(scan.edge_length(0, 1), 1.0);
 }
 
-TEST(ScanBadInput, NotJson) { EXPECT_NE(error_of("this is not json").find("bad.json: not valid JSON"), std::string::npos); }
+TEST(ScanBadInput, NotJson) {
+  EXPECT_NE(error_of("this is not json").find("bad.json: not valid JSON"), std::string::npos);
+}
 
 TEST(ScanBadInput, Truncated) {
   const std::string full = two_viewpoints();
@@ -54,32 +60,37 @@ TEST(ScanBadInput, PoseNotSixteenNumbers) {
 }
 
 TEST(ScanBadInput, PoseWithWrongType) {
-  EXPECT_NE(error_of(two_viewpoints(R"(1,0,0,"x",0,1,0,0,0,0,1,0,0,0,0,1)")).find("viewpoint a: pose[3]: expected a number"),
+  EXPECT_NE(error_of(two_viewpoints(R"(1,0,0,"x",0,1,0,0,0,0,1,0,0,0,0,1)"))
+                .find("viewpoint a: pose[3]: expected a number"),
             std::string::npos);
 }
 
 TEST(ScanBadInput, NonFinitePose) {
   // JSON has no NaN; Python writes NaN/Infinity tokens, which are rejected as invalid JSON, and an
   // overflowing literal is rejected as a number out of range.
-  EXPECT_NE(error_of(two_viewpoints("1,0,0,NaN,0,1,0,0,0,0,1,0,0,0,0,1")).find("bad.json"), std::string::npos);
-  EXPECT_NE(error_of(two_viewpoints("1,0,0,Infinity,0,1,0,0,0,0,1,0,0,0,0,1")).find("bad.json"), std::string::npos);
-  EXPECT_NE(error_of(two_viewpoints("1,0,0,1e999,0,1,0,0,0,0,1,0,0,0,0,1")).find("bad.json"), std::string::npos);
+  EXPECT_NE(error_of(two_viewpoints("1,0,0,NaN,0,1,0,0,0,0,1,0,0,0,0,1")).find("bad.json"),
+            std::string::npos);
+  EXPECT_NE(error_of(two_viewpoints("1,0,0,Infinity,0,1,0,0,0,0,1,0,0,0,0,1")).find("bad.json"),
+            std::string::npos);
+  EXPECT_NE(error_of(two_viewpoints("1,0,0,1e999,0,1,0,0,0,0,1,0,0,0,0,1")).find("bad.json"),
+            std::string::npos);
 }
 
 TEST(ScanBadInput, UnobstructedOfWrongLength) {
-  EXPECT_NE(error_of(two_viewpoints("1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1", "true")).find(
-                "viewpoint b: unobstructed: has 1 entries, expected 2"),
+  EXPECT_NE(error_of(two_viewpoints("1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1", "true"))
+                .find("viewpoint b: unobstructed: has 1 entries, expected 2"),
             std::string::npos);
 }
 
 TEST(ScanBadInput, UnobstructedWithWrongType) {
-  EXPECT_NE(error_of(two_viewpoints("1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1", "1,0")).find("unobstructed[0]: expected true or false"),
+  EXPECT_NE(error_of(two_viewpoints("1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1", "1,0"))
+                .find("unobstructed[0]: expected true or false"),
             std::string::npos);
 }
 
 TEST(ScanBadInput, AsymmetricUnobstructed) {
-  EXPECT_NE(error_of(two_viewpoints("1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1", "false,false")).find(
-                "viewpoints a -> b: asymmetric unobstructed"),
+  EXPECT_NE(error_of(two_viewpoints("1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1", "false,false"))
+                .find("viewpoints a -> b: asymmetric unobstructed"),
             std::string::npos);
 }
 
@@ -120,6 +131,40 @@ TEST(ScanBadInput, MissingFileAndFolder) {
   } catch (const avln::graph::Error& e) {
     EXPECT_NE(std::string(e.what()).find("ghost_connectivity.json: scan ghost: connectivity file not found"),
               std::string::npos);
+  }
+}
+
+TEST(ScanBadInput, NoVertexIndexIsOutOfRange) {
+  const Scan scan = Scan::parse(two_viewpoints(), "s", "ok.json");
+  EXPECT_THROW((void)scan.degree(avln::graph::kNoVertex), std::out_of_range);
+  EXPECT_THROW((void)scan.neighbors(avln::graph::kNoVertex), std::out_of_range);
+  EXPECT_THROW((void)scan.degree(2), std::out_of_range);
+}
+
+TEST(ScanBadInput, ScanListedTwice) {
+  const auto dir = avln::test::temp_dir("scan-listed-twice");
+  avln::test::write_file(dir / "s_connectivity.json", two_viewpoints());
+  try {
+    avln::graph::ScanSet::load(dir, {"s", "s"});
+    FAIL();
+  } catch (const avln::graph::Error& e) {
+    EXPECT_EQ(std::string(e.what()), dir.string() + ": scan s: listed twice");
+  }
+}
+
+TEST(ScanBadInput, EdgeLengthQuantileOutsideUnitInterval) {
+  const Scan scan = Scan::parse(two_viewpoints(), "s", "ok.json");
+  const ShortestPaths paths(scan);
+  const avln::graph::GraphStats stats = avln::graph::compute_stats(scan, paths);
+  EXPECT_DOUBLE_EQ(stats.edge_length_quantile(1.0), 1.0);
+  for (const double q : {-0.1, 1.5, std::nan("")}) {
+    try {
+      (void)stats.edge_length_quantile(q);
+      FAIL() << q;
+    } catch (const avln::graph::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("s: quantile "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(": outside [0, 1]"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -34,7 +34,8 @@ class Scan {
 
   // Parses a connectivity JSON document; `source` names it in errors (usually the file path).
   static Scan parse(std::string_view json, std::string name, const std::string& source);
-  // Loads `<dir>/<name>_connectivity.json`-style files; the scan name is the file name before "_connectivity".
+  // Loads `<dir>/<name>_connectivity.json`-style files; the scan name is the file name before
+  // "_connectivity".
   static Scan load(const std::filesystem::path& file);
 
   const std::string& name() const noexcept { return name_; }
@@ -58,7 +59,7 @@ class Scan {
   // Neighbours in ascending index order (the simulator's adjacency order), and the matching lengths.
   std::span<const VertexId> neighbors(VertexId v) const;
   std::span<const double> neighbor_lengths(VertexId v) const;
-  std::size_t degree(VertexId v) const { return offsets_.at(v + 1) - offsets_[v]; }
+  std::size_t degree(VertexId v) const { return offsets_.at(std::size_t{v} + 1) - offsets_[v]; }
   bool adjacent(VertexId u, VertexId v) const;
   // Throws graph::Error when u and v are not neighbours.
   double edge_length(VertexId u, VertexId v) const;
