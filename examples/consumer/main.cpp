@@ -3,7 +3,6 @@
 #include <avln/graph/error.hpp>
 #include <avln/graph/scan.hpp>
 #include <avln/graph/shortest_paths.hpp>
-
 #include <cstdio>
 
 int main(int argc, char** argv) {
@@ -22,7 +21,8 @@ int main(int argc, char** argv) {
     }
     std::printf("%s: %zu nodes, %zu edges\n", scan.name().c_str(), scan.num_nodes(), scan.num_edges());
     if (a != avln::graph::kNoVertex)
-      std::printf("d(first, last node) = %.6f m over %zu viewpoints\n", paths.distance(a, b), paths.path(a, b).size());
+      std::printf("d(first, last node) = %.6f m over %zu viewpoints\n", paths.distance(a, b),
+                  paths.path(a, b).size());
   } catch (const avln::Error& e) {
     std::fprintf(stderr, "consumer: error: %s\n", e.what());
     return 1;

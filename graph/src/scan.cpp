@@ -33,7 +33,8 @@ std::vector<std::uint8_t> bool_array(simdjson::dom::element e, std::size_t expec
   out.reserve(expected);
   for (auto value : arr) {
     bool flag = false;
-    if (value.get(flag)) detail::fail(file, fmt::format("{}[{}]", item, out.size()), "expected true or false");
+    if (value.get(flag))
+      detail::fail(file, fmt::format("{}[{}]", item, out.size()), "expected true or false");
     out.push_back(flag ? 1 : 0);
   }
   return out;

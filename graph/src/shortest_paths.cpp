@@ -19,8 +19,8 @@ struct DijkstraWorkspace {
     std::uint32_t counter;
     bool operator<(const Key& o) const { return dist != o.dist ? dist < o.dist : counter < o.counter; }
   };
-  std::vector<VertexId> heap;            // vertices
-  std::vector<std::uint32_t> position;   // index of a vertex in `heap`, kAbsent if not queued
+  std::vector<VertexId> heap;           // vertices
+  std::vector<std::uint32_t> position;  // index of a vertex in `heap`, kAbsent if not queued
   std::vector<Key> key;
   static constexpr std::uint32_t kAbsent = std::numeric_limits<std::uint32_t>::max();
   static constexpr std::size_t kArity = 4;

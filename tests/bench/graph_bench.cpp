@@ -1,8 +1,8 @@
 // Graph core speed: loading the 90 connectivity files, all-pairs shortest paths, path queries.
 // Peer: tests/bench/python/graph_reference.py (networkx), run on the same machine.
-#include <avln/graph/scan_set.hpp>
-
 #include <benchmark/benchmark.h>
+
+#include <avln/graph/scan_set.hpp>
 
 #include "bench_data.hpp"
 
@@ -36,7 +36,8 @@ BENCHMARK(BM_AllPairs90Scans)->Unit(benchmark::kMillisecond);
 
 void BM_ScanSetLoadWithPaths(benchmark::State& state) {
   for (auto _ : state)
-    benchmark::DoNotOptimize(avln::graph::ScanSet::load(connectivity(), {}, static_cast<unsigned>(state.range(0))));
+    benchmark::DoNotOptimize(
+        avln::graph::ScanSet::load(connectivity(), {}, static_cast<unsigned>(state.range(0))));
 }
 BENCHMARK(BM_ScanSetLoadWithPaths)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 

@@ -10,7 +10,8 @@ using avln::test::run_cli;
 
 TEST(GraphCli, StatsJsonTotals) {
   AVLN_REQUIRE_DATA();
-  const auto r = run_cli({"graph", "stats", "--connectivity", (avln::test::data_dir() / "connectivity").string(), "--json"});
+  const auto r = run_cli(
+      {"graph", "stats", "--connectivity", (avln::test::data_dir() / "connectivity").string(), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("{\"scans\": 90, \"nodes\": 10559, \"edges\": 21468,"), std::string::npos);
   EXPECT_NE(r.out.find("\"components\": 90"), std::string::npos);
@@ -19,8 +20,9 @@ TEST(GraphCli, StatsJsonTotals) {
 
 TEST(GraphCli, StatsTableForChosenScans) {
   AVLN_REQUIRE_DATA();
-  const auto r = run_cli({"graph", "stats", "--connectivity", (avln::test::data_dir() / "connectivity").string(),
-                          "--scans", "2t7WUuJeko7", "gZ6f7yhEvPG"});
+  const auto r =
+      run_cli({"graph", "stats", "--connectivity", (avln::test::data_dir() / "connectivity").string(),
+               "--scans", "2t7WUuJeko7", "gZ6f7yhEvPG"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("2t7WUuJeko7"), std::string::npos);
   EXPECT_NE(r.out.find("total"), std::string::npos);
@@ -43,8 +45,8 @@ TEST(GraphCli, BadConnectivityFileIsOneLineError) {
 
 TEST(GraphCli, UnknownScanIsOneLineError) {
   AVLN_REQUIRE_DATA();
-  const auto r = run_cli({"graph", "stats", "--connectivity", (avln::test::data_dir() / "connectivity").string(),
-                          "--scans", "notAScan"});
+  const auto r = run_cli({"graph", "stats", "--connectivity",
+                          (avln::test::data_dir() / "connectivity").string(), "--scans", "notAScan"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("scan notAScan: connectivity file not found"), std::string::npos) << r.err;
 }

@@ -1,11 +1,10 @@
 // Graph invariants as properties, on random graphs and on the 90 real scans.
-#include <avln/graph/scan_set.hpp>
-
-#include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <avln/graph/scan_set.hpp>
+#include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <cmath>
 
 #include "random_scan.hpp"
@@ -80,7 +79,8 @@ RC_GTEST_PROP(GraphProperties, DistancesEqualBoostDijkstra, ()) {
     std::vector<double> dist(scan.size());
     boost::dijkstra_shortest_paths(g, s, boost::distance_map(dist.data()));
     for (VertexId t = 0; t < scan.size(); ++t) {
-      const double expected = dist[t] == std::numeric_limits<double>::max() ? avln::graph::kInfinity : dist[t];
+      const double expected =
+          dist[t] == std::numeric_limits<double>::max() ? avln::graph::kInfinity : dist[t];
       if (std::isinf(expected)) {
         RC_ASSERT(std::isinf(sp.distance(s, t)));
       } else {

@@ -1,10 +1,9 @@
 // All-pairs distances and next hops against networkx (tests/bench/python/graph_reference.py), and the
 // reference mean shortest distances of r2r-conventions 6.5.
-#include <avln/graph/scan_set.hpp>
-
 #include <gtest/gtest.h>
 #include <simdjson.h>
 
+#include <avln/graph/scan_set.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>

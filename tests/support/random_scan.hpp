@@ -3,10 +3,9 @@
 // Usage: const auto scan = *avln::test::gen_scan(); // inside an RC_GTEST_PROP
 #pragma once
 
-#include <avln/graph/scan.hpp>
-
 #include <rapidcheck.h>
 
+#include <avln/graph/scan.hpp>
 #include <string>
 
 namespace avln::test {

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <avln/graph/scan_set.hpp>
-
 #include <filesystem>
 #include <string>
 
@@ -20,7 +19,7 @@ std::filesystem::path write_file(const std::filesystem::path& path, const std::s
 
 }  // namespace avln::test
 
-#define AVLN_REQUIRE_DATA()                                                               \
-  do {                                                                                    \
+#define AVLN_REQUIRE_DATA()                                                                  \
+  do {                                                                                       \
     if (::avln::test::data_dir().empty()) GTEST_SKIP() << "real data not found (AVLN_DATA)"; \
   } while (0)

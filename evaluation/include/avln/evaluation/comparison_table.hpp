@@ -3,7 +3,6 @@
 #pragma once
 
 #include <avln/evaluation/evaluator.hpp>
-
 #include <string>
 #include <vector>
 

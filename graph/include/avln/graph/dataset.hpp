@@ -8,7 +8,6 @@
 #pragma once
 
 #include <avln/graph/scan_set.hpp>
-
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -19,20 +18,20 @@ namespace avln::graph {
 struct PathRecord {
   long long path_id = 0;
   std::string scan;
-  std::vector<std::string> path;  // start first, goal last (start only on the test split)
-  double heading = 0;             // initial heading, radians
-  std::optional<double> distance; // metres, as written in the file (never used for scoring)
+  std::vector<std::string> path;   // start first, goal last (start only on the test split)
+  double heading = 0;              // initial heading, radians
+  std::optional<double> distance;  // metres, as written in the file (never used for scoring)
   std::vector<std::string> instructions;
 };
 
 struct Episode {
-  std::string instr_id;           // "<path_id>_<instruction_index>"
+  std::string instr_id;  // "<path_id>_<instruction_index>"
   long long path_id = 0;
   int instruction_index = 0;
   std::string scan;
   std::vector<std::string> path;  // reference path (start only when there is no goal)
   double heading = 0;
-  std::string instruction;        // empty for route files without instructions
+  std::string instruction;  // empty for route files without instructions
 
   const std::string& start() const { return path.front(); }
   const std::string& goal() const { return path.back(); }

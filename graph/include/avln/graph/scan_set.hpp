@@ -5,7 +5,6 @@
 
 #include <avln/graph/scan.hpp>
 #include <avln/graph/shortest_paths.hpp>
-
 #include <filesystem>
 #include <memory>
 #include <string>

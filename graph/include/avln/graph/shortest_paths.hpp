@@ -8,7 +8,6 @@
 #pragma once
 
 #include <avln/graph/scan.hpp>
-
 #include <cstdint>
 #include <limits>
 #include <vector>

@@ -4,11 +4,10 @@
 //        double h = detail::number(detail::field(obj, "heading", path, item), path, item + ".heading");
 #pragma once
 
-#include <avln/graph/error.hpp>
-
 #include <fmt/format.h>
 #include <simdjson.h>
 
+#include <avln/graph/error.hpp>
 #include <cmath>
 #include <concepts>
 #include <string>
@@ -31,14 +30,16 @@ inline simdjson::dom::element parse_json(simdjson::dom::parser& parser, const st
 }
 
 template <class E = graph::Error>
-inline simdjson::dom::object object(simdjson::dom::element e, const std::string& file, const std::string& item) {
+inline simdjson::dom::object object(simdjson::dom::element e, const std::string& file,
+                                    const std::string& item) {
   simdjson::dom::object out;
   if (e.get(out)) fail<E>(file, item, "expected a JSON object");
   return out;
 }
 
 template <class E = graph::Error>
-inline simdjson::dom::array array(simdjson::dom::element e, const std::string& file, const std::string& item) {
+inline simdjson::dom::array array(simdjson::dom::element e, const std::string& file,
+                                  const std::string& item) {
   simdjson::dom::array out;
   if (e.get(out)) fail<E>(file, item, "expected a JSON array");
   return out;
@@ -110,11 +111,21 @@ class JsonWriter {
     out_ += '"';
     for (char c : s) {
       switch (c) {
-        case '"': out_ += "\\\""; break;
-        case '\\': out_ += "\\\\"; break;
-        case '\n': out_ += "\\n"; break;
-        case '\r': out_ += "\\r"; break;
-        case '\t': out_ += "\\t"; break;
+        case '"':
+          out_ += "\\\"";
+          break;
+        case '\\':
+          out_ += "\\\\";
+          break;
+        case '\n':
+          out_ += "\\n";
+          break;
+        case '\r':
+          out_ += "\\r";
+          break;
+        case '\t':
+          out_ += "\\t";
+          break;
         default:
           if (static_cast<unsigned char>(c) < 0x20) {
             out_ += fmt::format("\\u{:04x}", static_cast<int>(c));
