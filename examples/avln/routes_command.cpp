@@ -9,6 +9,7 @@
 #include <avln/planners/error.hpp>
 #include <avln/planners/route_sampler.hpp>
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <set>
@@ -28,6 +29,8 @@ struct SampleOptions {
   std::string preset;
   std::string out;
   std::vector<std::string> exclude;
+  std::vector<std::string> match;
+  bool no_match = false;
   long long count = -1;
   std::uint64_t seed = 0;
   long long first_path_id = 0;
@@ -51,10 +54,12 @@ std::vector<std::string> resolve_scans(const std::string& spec, const fs::path& 
 }
 
 void run_sample(SampleOptions o) {
+  const auto started = std::chrono::steady_clock::now();
   const fs::path r2r = o.r2r.empty() ? fs::path(o.connectivity).parent_path() / "R2R" : fs::path(o.r2r);
   std::vector<std::string> names;
   if (o.preset == "augment") {
     names = scans_of_r2r(r2r / "R2R_train.json");
+    if (o.match.empty() && !o.no_match) o.match.push_back((r2r / "R2R_train.json").string());
     for (const char* split : {"R2R_train.json", "R2R_val_seen.json", "R2R_val_unseen.json"})
       if (fs::exists(r2r / split)) o.exclude.push_back((r2r / split).string());
   } else {
@@ -68,13 +73,22 @@ void run_sample(SampleOptions o) {
   for (const auto& file : o.exclude) exclusions.add_file(file);
   const auto scans = graph::ScanSet::load(o.connectivity, names);
   const std::size_t count = o.count < 0 ? planners::kAllRoutes : static_cast<std::size_t>(o.count);
-  const auto sample = planners::sample_routes(scans, names, count, exclusions, {o.bounds, o.seed});
+  planners::RouteSamplerOptions options{o.bounds, o.seed, std::nullopt};
+  if (!o.match.empty()) {
+    const std::vector<fs::path> files(o.match.begin(), o.match.end());
+    options.match = planners::RouteDistribution::load(files);
+  }
+  const auto sample = planners::sample_routes(scans, names, count, exclusions, options);
   graph::write_text_file_atomic(o.out, planners::routes_json(scans, sample.routes, o.first_path_id));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (o.count >= 0 && sample.short_of_request())
     std::fprintf(stderr, "avln: warning: %zu routes requested, the scans supply only %zu: wrote them all\n",
                  sample.requested, sample.available);
-  std::printf("wrote %zu routes over %zu scans to %s (%zu excluded routes, %zu candidates)\n",
-              sample.routes.size(), names.size(), o.out.c_str(), exclusions.size(), sample.available);
+  std::string matched = o.match.empty() ? "uniform" : "matching";
+  for (const auto& file : o.match) matched += " " + fs::path(file).filename().string();
+  std::printf("wrote %zu routes over %zu scans to %s (%zu excluded routes, %zu candidates, %s) in %.2f s\n",
+              sample.routes.size(), names.size(), o.out.c_str(), exclusions.size(), sample.available,
+              matched.c_str(), seconds);
 }
 
 void run_stats(const std::vector<std::string>& files) {
@@ -126,6 +140,11 @@ void add_routes_command(CLI::App& app) {
   sample->add_option("--out", o->out, "output R2R JSON (.gz compresses)")->required();
   sample->add_option("--seed", o->seed, "random seed");
   sample->add_option("--exclude", o->exclude, "R2R files whose (scan, start, goal) are never sampled");
+  auto* match = sample->add_option(
+      "--match", o->match,
+      "R2R files whose (edges, length decile) histogram the sample follows (augment: R2R_train.json)");
+  sample->add_flag("--no-match", o->no_match, "uniform sampling, also with --preset augment")
+      ->excludes(match);
   sample->add_option("--min-edges", o->bounds.min_edges, "fewest edges (4)");
   sample->add_option("--max-edges", o->bounds.max_edges, "most edges (6)");
   sample->add_option("--min-length", o->bounds.min_length, "shortest route in metres (5)");
@@ -133,7 +152,8 @@ void add_routes_command(CLI::App& app) {
   sample->add_option("--r2r", o->r2r, "R2R folder for presets (default: <connectivity>/../R2R)");
   sample
       ->add_option("--preset", o->preset,
-                   "augment: the train scans, excluding train/val routes; pre-explore: --scans, excluding "
+                   "augment: the train scans, excluding train/val routes, matching train; pre-explore: "
+                   "--scans, excluding "
                    "every R2R file's routes")
       ->check(CLI::IsMember({"augment", "pre-explore"}));
   sample->callback([o] { run_sample(*o); });

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <avln/detail/json.hpp>
 #include <avln/planners/error.hpp>
+#include <avln/planners/route_distribution.hpp>
 #include <avln/planners/route_sampler.hpp>
 #include <avln/planners/seeded_random.hpp>
 #include <cmath>
@@ -19,16 +20,22 @@ std::string route_key(const std::string& scan, const std::string& start, const s
   return scan + '\n' + start + '\n' + goal;
 }
 
+double round_to(double v, double scale) { return std::round(v * scale) / scale; }
+
 // Candidate routes of one scan as packed start * n + goal, and how many pass the filters before exclusions.
+// With a match distribution, cells[i] is the (edges, length bin) cell of pairs[i]:
+// (edges - min_edges) * kLengthBins + bin.
 struct ScanCandidates {
   std::vector<std::uint64_t> pairs;
+  std::vector<std::size_t> cells;
   std::size_t valid = 0;
   double weight = 0;
 };
 
 ScanCandidates scan_candidates(const graph::Scan& scan, const graph::ShortestPaths& sp,
                                const RouteBounds& bounds,
-                               const std::vector<std::pair<std::string, std::string>>* excluded_ids) {
+                               const std::vector<std::pair<std::string, std::string>>* excluded_ids,
+                               const RouteDistribution* match) {
   const std::size_t n = scan.size();
   std::unordered_set<std::uint64_t> excluded;
   if (excluded_ids != nullptr)
@@ -54,7 +61,11 @@ ScanCandidates scan_candidates(const graph::Scan& scan, const graph::ShortestPat
       if (depth[g] < bounds.min_edges || depth[g] > bounds.max_edges) continue;
       ++out.valid;
       const std::uint64_t key = std::uint64_t{s} * n + g;
-      if (!excluded.contains(key)) out.pairs.push_back(key);
+      if (excluded.contains(key)) continue;
+      out.pairs.push_back(key);
+      if (match != nullptr)
+        out.cells.push_back((depth[g] - bounds.min_edges) * RouteDistribution::kLengthBins +
+                            match->length_bin(round_to(dist[g], 100.0)));
     }
   }
   const std::size_t nodes = scan.num_nodes();
@@ -106,7 +117,58 @@ std::vector<std::size_t> allocate(std::size_t total, const std::vector<double>& 
   return quota;
 }
 
-double round_to(double v, double scale) { return std::round(v * scale) / scale; }
+// Uniform double in [0, 1) from the top 53 bits.
+double uniform_unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1p-53; }
+
+// Uniform sample of `quota` pairs without replacement (partial Fisher-Yates); reorders `pairs`.
+std::vector<std::uint64_t> uniform_sample(std::vector<std::uint64_t>& pairs, std::size_t quota,
+                                          std::mt19937_64& rng) {
+  for (std::size_t j = 0; j < quota; ++j)
+    std::swap(pairs[j], pairs[j + uniform_below(rng, pairs.size() - j)]);
+  return {pairs.begin(), pairs.begin() + static_cast<std::ptrdiff_t>(quota)};
+}
+
+// Successive weighted sampling without replacement: each draw picks a cell with probability
+// weight x remaining candidates in it, weight = target share / the scan's candidate share of the cell,
+// then a uniform remaining candidate of that cell. When only zero-weight cells remain, they count
+// their remaining candidates.
+std::vector<std::uint64_t> matched_sample(const ScanCandidates& c, std::size_t quota,
+                                          const RouteDistribution& match, const RouteBounds& bounds,
+                                          std::mt19937_64& rng) {
+  const std::size_t bins = RouteDistribution::kLengthBins;
+  const std::size_t num_cells = (bounds.max_edges - bounds.min_edges + 1) * bins;
+  std::vector<std::vector<std::uint64_t>> bucket(num_cells);
+  for (std::size_t i = 0; i < c.pairs.size(); ++i) bucket[c.cells[i]].push_back(c.pairs[i]);
+  std::vector<double> weight(num_cells, 0.0);
+  for (std::size_t k = 0; k < num_cells; ++k)
+    if (!bucket[k].empty())
+      weight[k] = match.share(bounds.min_edges + k / bins, k % bins) * static_cast<double>(c.pairs.size()) /
+                  static_cast<double>(bucket[k].size());
+  std::vector<std::size_t> taken(num_cells, 0);
+  std::vector<std::uint64_t> out;
+  out.reserve(quota);
+  std::vector<double> mass(num_cells);
+  while (out.size() < quota) {
+    double sum = 0;
+    for (std::size_t k = 0; k < num_cells; ++k)
+      sum += mass[k] = weight[k] * static_cast<double>(bucket[k].size() - taken[k]);
+    if (sum == 0)
+      for (std::size_t k = 0; k < num_cells; ++k)
+        sum += mass[k] = static_cast<double>(bucket[k].size() - taken[k]);
+    const double u = uniform_unit(rng) * sum;
+    std::size_t k = num_cells;  // the cell whose mass interval holds u; the last non-empty on rounding
+    double acc = 0;
+    for (std::size_t j = 0; j < num_cells && (k == num_cells || acc <= u); ++j)
+      if (mass[j] > 0) {
+        k = j;
+        acc += mass[j];
+      }
+    auto& b = bucket[k];
+    std::swap(b[taken[k]], b[taken[k] + uniform_below(rng, b.size() - taken[k])]);
+    out.push_back(b[taken[k]++]);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -152,8 +214,9 @@ RouteSample sample_routes(const graph::ScanSet& scans, std::span<const std::stri
     if (std::find(index.begin(), index.end(), it->second) != index.end())
       throw Error("route sampler", "scan " + name, "listed twice");
     index.push_back(it->second);
-    candidates.push_back(
-        scan_candidates(scans.scan_at(it->second), scans.paths_at(it->second), b, exclusions.of_scan(name)));
+    candidates.push_back(scan_candidates(scans.scan_at(it->second), scans.paths_at(it->second), b,
+                                         exclusions.of_scan(name),
+                                         options.match ? &*options.match : nullptr));
   }
   RouteSample out;
   out.requested = count;
@@ -168,13 +231,13 @@ RouteSample sample_routes(const graph::ScanSet& scans, std::span<const std::stri
 
   std::mt19937_64 rng(options.seed);
   for (std::size_t k = 0; k < index.size(); ++k) {
-    auto& pairs = candidates[k].pairs;
-    const auto& scan = scans.scan_at(index[k]);
     const auto& sp = scans.paths_at(index[k]);
-    const std::uint64_t n = scan.size();
-    for (std::size_t j = 0; j < quota[k]; ++j) {  // partial Fisher-Yates: pairs[0..j] is the sample so far
-      std::swap(pairs[j], pairs[j + uniform_below(rng, pairs.size() - j)]);
-      const auto start = static_cast<VertexId>(pairs[j] / n), goal = static_cast<VertexId>(pairs[j] % n);
+    const std::uint64_t n = scans.scan_at(index[k]).size();
+    const std::vector<std::uint64_t> chosen =
+        options.match ? matched_sample(candidates[k], quota[k], *options.match, b, rng)
+                      : uniform_sample(candidates[k].pairs, quota[k], rng);
+    for (const std::uint64_t pair : chosen) {
+      const auto start = static_cast<VertexId>(pair / n), goal = static_cast<VertexId>(pair % n);
       SampledRoute r;
       r.scan = index[k];
       r.path = sp.path(start, goal);

@@ -152,24 +152,23 @@ TEST(RouteSampler, JsonRoundTripsThroughTheR2RReader) {
   }
 }
 
-// The sampled distribution against R2R train's on the 61 train scans. Measured (seed 1, 5000 routes):
-// edges 4/5/6 = 30.9/33.4/35.7% vs 35.4/28.3/36.1%, length quartiles 8.40/10.43/12.87 m vs
-// 7.51/9.45/11.83 m. The protocol applied to the released graphs yields longer routes than R2R's
-// (the all-pairs candidates themselves: 30.0/34.1/35.9%, 8.70/10.85/13.36 m), so the bounds asserted
-// here are the measured gap plus margin, not the 5 points / 10% aimed at.
-TEST(RouteSampler, TrainScansDistributionNearR2RTrain) {
-  AVLN_REQUIRE_DATA();
-  const auto dataset = avln::graph::Dataset::load(avln::test::data_dir() / "R2R" / "R2R_train.json");
-  const auto& train = dataset.paths();
+// Train's routes, scans and (scan, start, goal) exclusions, loaded once.
+struct Train {
+  avln::graph::Dataset dataset;
   std::vector<std::string> names;
-  RouteExclusions ex;
-  for (const auto& r : train) {
-    if (std::find(names.begin(), names.end(), r.scan) == names.end()) names.push_back(r.scan);
-    ex.add(r.scan, r.path.front(), r.path.back());
-  }
-  const auto& scans = avln::test::real_scans();
-  const auto sample = sample_routes(scans, names, 5000, ex, {{}, 1});
-  ASSERT_EQ(sample.routes.size(), 5000u);
+  RouteExclusions exclusions;
+};
+const Train& train() {
+  static const Train t = [] {
+    Train x{avln::graph::Dataset::load(avln::test::data_dir() / "R2R" / "R2R_train.json"), {}, {}};
+    x.names = x.dataset.scans();
+    for (const auto& r : x.dataset.paths()) x.exclusions.add(r.scan, r.path.front(), r.path.back());
+    return x;
+  }();
+  return t;
+}
+
+avln::planners::RouteStats stats_of(const avln::planners::RouteSample& sample) {
   std::vector<avln::graph::PathRecord> as_r2r;
   for (const auto& r : sample.routes) {
     avln::graph::PathRecord x;
@@ -177,16 +176,95 @@ TEST(RouteSampler, TrainScansDistributionNearR2RTrain) {
     x.distance = r.distance;
     as_r2r.push_back(x);
   }
-  const auto got = avln::planners::route_stats(as_r2r);
-  const auto want = avln::planners::route_stats(train);
-  auto share = [](const avln::planners::RouteStats& s, std::size_t e) {
-    for (auto [k, n] : s.edges)
-      if (k == e) return 100.0 * static_cast<double>(n) / static_cast<double>(s.routes);
-    return 0.0;
-  };
-  for (std::size_t e = 4; e <= 6; ++e) EXPECT_NEAR(share(got, e), share(want, e), 6.0) << e << " edges";
+  return avln::planners::route_stats(as_r2r);
+}
+
+double edge_share(const avln::planners::RouteStats& s, std::size_t e) {
+  for (auto [k, n] : s.edges)
+    if (k == e) return 100.0 * static_cast<double>(n) / static_cast<double>(s.routes);
+  return 0.0;
+}
+
+// The requirement: 5000 routes sampled on the train scans matching train have train's edges histogram
+// within 5 points and its length quartiles within 10%. (Uniform sampling misses it: measured seed 1,
+// 30.9/33.4/35.7% vs 35.4/28.3/36.1%, 8.40/10.43/12.87 m vs 7.51/9.45/11.83 m.)
+TEST(RouteSampler, MatchingTrainFollowsTrainsDistribution) {
+  AVLN_REQUIRE_DATA();
+  const auto& t = train();
+  RouteSamplerOptions o;
+  o.seed = 1;
+  o.match = avln::planners::RouteDistribution(t.dataset.paths(), "R2R_train.json");
+  const auto sample = sample_routes(avln::test::real_scans(), t.names, 5000, t.exclusions, o);
+  ASSERT_EQ(sample.routes.size(), 5000u);
+  const auto got = stats_of(sample);
+  const auto want = avln::planners::route_stats(t.dataset.paths());
+  for (std::size_t e = 4; e <= 6; ++e)
+    EXPECT_NEAR(edge_share(got, e), edge_share(want, e), 5.0) << e << " edges";
   for (int q = 0; q < 3; ++q)
-    EXPECT_NEAR(got.quartiles[q] / want.quartiles[q], 1.0, 0.13) << "quartile " << q;
+    EXPECT_NEAR(got.quartiles[q] / want.quartiles[q], 1.0, 0.10) << "quartile " << q;
+}
+
+TEST(RouteSampler, MatchingIsSeededAndFollowsTheProtocol) {
+  AVLN_REQUIRE_DATA();
+  const auto& t = train();
+  RouteSamplerOptions o;
+  o.match = avln::planners::RouteDistribution(t.dataset.paths(), "R2R_train.json");
+  o.seed = 3;
+  const auto a = sample_routes(two_scans(), kTwo, 300, {}, o);
+  const auto b = sample_routes(two_scans(), kTwo, 300, {}, o);
+  o.seed = 4;
+  const auto c = sample_routes(two_scans(), kTwo, 300, {}, o);
+  const auto uniform = sample_routes(two_scans(), kTwo, 300, {}, {{}, 3});
+  const auto json = avln::planners::routes_json(two_scans(), a.routes);
+  EXPECT_EQ(json, avln::planners::routes_json(two_scans(), b.routes));
+  EXPECT_NE(json, avln::planners::routes_json(two_scans(), c.routes));
+  EXPECT_NE(json, avln::planners::routes_json(two_scans(), uniform.routes));
+  std::size_t first = 0, first_uniform = 0;  // same per-scan allocation as uniform sampling
+  for (const auto& r : a.routes) first += r.scan == 0 ? 1 : 0;
+  for (const auto& r : uniform.routes) first_uniform += r.scan == 0 ? 1 : 0;
+  EXPECT_EQ(first, first_uniform);
+  std::set<std::pair<std::size_t, std::pair<VertexId, VertexId>>> seen;
+  for (const auto& r : a.routes) {
+    const auto& sp = two_scans().paths_at(r.scan);
+    EXPECT_EQ(r.path, sp.path(r.path.front(), r.path.back()));
+    EXPECT_GE(r.path.size(), 5u);
+    EXPECT_LE(r.path.size(), 7u);
+    EXPECT_GE(r.distance, 5.0);
+    EXPECT_TRUE(seen.insert({r.scan, {r.path.front(), r.path.back()}}).second);
+  }
+}
+
+TEST(RouteSampler, MatchingEveryCandidateWritesThemAll) {
+  AVLN_REQUIRE_DATA();
+  RouteSamplerOptions o;
+  o.match = avln::planners::RouteDistribution(train().dataset.paths(), "R2R_train.json");
+  const auto all = sample_routes(two_scans(), kTwo, avln::planners::kAllRoutes, {}, o);
+  EXPECT_EQ(all.routes.size(), all.available);
+  std::set<std::pair<std::size_t, std::pair<VertexId, VertexId>>> seen;
+  for (const auto& r : all.routes) seen.insert({r.scan, {r.path.front(), r.path.back()}});
+  EXPECT_EQ(seen.size(), all.available);
+}
+
+TEST(RouteDistribution, DecileBinsAndCellShares) {
+  std::vector<avln::graph::PathRecord> routes(20);
+  for (std::size_t i = 0; i < routes.size(); ++i) {
+    routes[i].path.resize(i % 2 ? 5 : 6);  // 4 or 5 edges
+    routes[i].distance = static_cast<double>(i + 1);
+  }
+  const avln::planners::RouteDistribution d(routes, "x");
+  ASSERT_EQ(d.bin_edges().size(), 9u);
+  EXPECT_DOUBLE_EQ(d.bin_edges()[0], 2.9);  // 10th percentile of 1..20
+  EXPECT_DOUBLE_EQ(d.bin_edges()[8], 18.1);
+  EXPECT_EQ(d.length_bin(1.0), 0u);
+  EXPECT_EQ(d.length_bin(2.9), 1u);
+  EXPECT_EQ(d.length_bin(100.0), 9u);
+  EXPECT_DOUBLE_EQ(d.share(5, 0), 0.05);  // length 1, path of 6 viewpoints
+  EXPECT_DOUBLE_EQ(d.share(4, 0), 0.05);  // length 2
+  EXPECT_DOUBLE_EQ(d.share(6, 0), 0.0);
+  double total = 0;
+  for (std::size_t e = 4; e <= 5; ++e)
+    for (std::size_t b = 0; b < 10; ++b) total += d.share(e, b);
+  EXPECT_NEAR(total, 1.0, 1e-12);
 }
 
 TEST(RouteSampler, StatsHistogramAndQuartiles) {
@@ -266,6 +344,34 @@ TEST(RouteSamplerErrors, EmptyPathInExcludeRecord) {
       avln::test::write_file(dir / "e.json", R"([{"path_id": 1, "scan": "s", "path": [], "heading": 0}])");
   RouteExclusions ex;
   EXPECT_EQ(error_of([&] { ex.add_file(file); }), file.string() + ": path_id 1.path: empty path");
+}
+
+TEST(RouteSamplerErrors, MatchFileNotR2RFormatNamesFileAndRecord) {
+  const auto dir = avln::test::temp_dir("routes-bad-match");
+  const std::vector<std::filesystem::path> files{
+      avln::test::write_file(dir / "bad.json", R"([{"path_id": 7, "scan": "x", "heading": 1.0}])")};
+  EXPECT_EQ(error_of([&] { (void)avln::planners::RouteDistribution::load(files); }),
+            files[0].string() + ": path_id 7: missing field 'path'");
+}
+
+TEST(RouteSamplerErrors, MatchFileEmpty) {
+  const auto dir = avln::test::temp_dir("routes-empty-match");
+  const std::vector<std::filesystem::path> files{avln::test::write_file(dir / "empty.json", "[]")};
+  EXPECT_EQ(error_of([&] { (void)avln::planners::RouteDistribution::load(files); }),
+            files[0].string() + ": routes: empty: no reference routes to match");
+}
+
+TEST(RouteSamplerErrors, MatchRecordWithoutDistance) {
+  const auto dir = avln::test::temp_dir("routes-match-no-distance");
+  const std::vector<std::filesystem::path> files{avln::test::write_file(
+      dir / "d.json", R"([{"path_id": 2, "scan": "s", "path": ["a", "b"], "heading": 0}])")};
+  EXPECT_EQ(error_of([&] { (void)avln::planners::RouteDistribution::load(files); }),
+            files[0].string() + ": path_id 2: no finite 'distance': cannot match route lengths");
+}
+
+TEST(RouteSamplerErrors, MatchWithoutFiles) {
+  EXPECT_EQ(error_of([] { (void)avln::planners::RouteDistribution::load({}); }),
+            "route distribution: files: empty: name at least one route file");
 }
 
 }  // namespace

@@ -10,15 +10,23 @@
 // yield of drawing raw start/goal pairs in proportion to their size (viewpoints) and filtering them:
 // weight = nodes x (candidate pairs / ordered pairs), largest remainder rounding, capped at the
 // candidates a scan has, the overflow going to the other scans. Inside a scan the routes are a uniform
-// sample without replacement. Each route gets a uniform start heading in [0, 2pi) with 3 decimals.
+// sample without replacement, or, with `match` (a reference distribution, e.g. R2R train's), a
+// weighted one that follows the reference's joint (edge count, length decile) histogram: successive
+// draws without replacement pick a (edges, length bin) cell with probability proportional to
+// weight x its remaining candidates, weight = reference share of the cell / the scan's candidate
+// share of it, then a uniform candidate of the cell (cells the reference lacks get weight 0 and are
+// drawn only once nothing else remains). The per-scan allocation is the same either way. Each route
+// gets a uniform start heading in [0, 2pi) with 3 decimals.
 // Same seed, same bytes (mt19937_64 and planners::uniform_below).
 #pragma once
 
 #include <avln/graph/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
+#include <avln/planners/route_distribution.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -68,6 +76,7 @@ struct RouteSample {
 struct RouteSamplerOptions {
   RouteBounds bounds;
   std::uint64_t seed = 0;
+  std::optional<RouteDistribution> match;  // follow this distribution (see above); none: uniform
 };
 
 inline constexpr std::size_t kAllRoutes = std::numeric_limits<std::size_t>::max();
