@@ -136,7 +136,7 @@ std::vector<std::uint64_t> matched_sample(const ScanCandidates& c, std::size_t q
                                           const RouteDistribution& match, const RouteBounds& bounds,
                                           std::mt19937_64& rng) {
   const std::size_t bins = RouteDistribution::kLengthBins;
-  const std::size_t num_cells = (bounds.max_edges - bounds.min_edges + 1) * bins;
+  const std::size_t num_cells = c.cells.empty() ? 0 : *std::max_element(c.cells.begin(), c.cells.end()) + 1;
   std::vector<std::vector<std::uint64_t>> bucket(num_cells);
   for (std::size_t i = 0; i < c.pairs.size(); ++i) bucket[c.cells[i]].push_back(c.pairs[i]);
   std::vector<double> weight(num_cells, 0.0);

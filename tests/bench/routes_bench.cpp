@@ -1,6 +1,6 @@
 // Route sampling at augmentation scale: every R2R-protocol route of the 61 train scans (~173k after
-// excluding train/val_seen), then writing them as R2R JSON. Scans and shortest paths load once, untimed.
-// Usage: AVLN_DATA=../shared/data build/tests/bench/routes_bench
+// excluding train/val_seen), then writing them as R2R JSON, and 5000 routes matching train. Scans and
+// shortest paths load once, untimed. Usage: AVLN_DATA=../shared/data build/tests/bench/routes_bench
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -53,6 +53,20 @@ void BM_SampleAndWriteJson(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SampleAndWriteJson)->Unit(benchmark::kMillisecond);
+
+// 5000 routes following R2R train's (edges, length decile) histogram.
+void BM_SampleMatchingTrain(benchmark::State& state) {
+  const auto& d = train_scans();
+  const std::vector<std::filesystem::path> train{avln::bench::data_dir() / "R2R" / "R2R_train.json"};
+  avln::planners::RouteSamplerOptions options;
+  options.seed = 1;
+  options.match = avln::planners::RouteDistribution::load(train);
+  for (auto _ : state) {
+    auto sample = avln::planners::sample_routes(d.scans, d.names, 5000, d.exclusions, options);
+    benchmark::DoNotOptimize(sample.routes.data());
+  }
+}
+BENCHMARK(BM_SampleMatchingTrain)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
