@@ -256,7 +256,7 @@ TEST(RouteDistribution, DecileBinsAndCellShares) {
   EXPECT_DOUBLE_EQ(d.bin_edges()[0], 2.9);  // 10th percentile of 1..20
   EXPECT_DOUBLE_EQ(d.bin_edges()[8], 18.1);
   EXPECT_EQ(d.length_bin(1.0), 0u);
-  EXPECT_EQ(d.length_bin(2.9), 1u);
+  EXPECT_EQ(d.length_bin(d.bin_edges()[0]), 1u);  // bins are [lower edge, upper edge)
   EXPECT_EQ(d.length_bin(100.0), 9u);
   EXPECT_DOUBLE_EQ(d.share(5, 0), 0.05);  // length 1, path of 6 viewpoints
   EXPECT_DOUBLE_EQ(d.share(4, 0), 0.05);  // length 2

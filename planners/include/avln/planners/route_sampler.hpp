@@ -76,7 +76,8 @@ struct RouteSample {
 struct RouteSamplerOptions {
   RouteBounds bounds;
   std::uint64_t seed = 0;
-  std::optional<RouteDistribution> match;  // follow this distribution (see above); none: uniform
+  std::optional<RouteDistribution> match =
+      std::nullopt;  // follow this distribution (see above); none: uniform
 };
 
 inline constexpr std::size_t kAllRoutes = std::numeric_limits<std::size_t>::max();
