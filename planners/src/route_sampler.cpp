@@ -120,21 +120,23 @@ std::vector<std::size_t> allocate(std::size_t total, const std::vector<double>& 
 // Uniform double in [0, 1) from the top 53 bits.
 double uniform_unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1p-53; }
 
-// Uniform sample of `quota` pairs without replacement (partial Fisher-Yates); reorders `pairs`.
-std::vector<std::uint64_t> uniform_sample(std::vector<std::uint64_t>& pairs, std::size_t quota,
-                                          std::mt19937_64& rng) {
-  for (std::size_t j = 0; j < quota; ++j)
+// Uniform sample of `quota` pairs without replacement (partial Fisher-Yates, reorders `pairs`), handing
+// each to `emit` as it is drawn.
+template <class Emit>
+void uniform_sample(std::vector<std::uint64_t>& pairs, std::size_t quota, std::mt19937_64& rng, Emit&& emit) {
+  for (std::size_t j = 0; j < quota; ++j) {
     std::swap(pairs[j], pairs[j + uniform_below(rng, pairs.size() - j)]);
-  return {pairs.begin(), pairs.begin() + static_cast<std::ptrdiff_t>(quota)};
+    emit(pairs[j]);
+  }
 }
 
 // Successive weighted sampling without replacement: each draw picks a cell with probability
 // weight x remaining candidates in it, weight = target share / the scan's candidate share of the cell,
 // then a uniform remaining candidate of that cell. When only zero-weight cells remain, they count
-// their remaining candidates.
-std::vector<std::uint64_t> matched_sample(const ScanCandidates& c, std::size_t quota,
-                                          const RouteDistribution& match, const RouteBounds& bounds,
-                                          std::mt19937_64& rng) {
+// their remaining candidates. Hands each pair to `emit` as it is drawn.
+template <class Emit>
+void matched_sample(const ScanCandidates& c, std::size_t quota, const RouteDistribution& match,
+                    const RouteBounds& bounds, std::mt19937_64& rng, Emit&& emit) {
   const std::size_t bins = RouteDistribution::kLengthBins;
   const std::size_t num_cells = c.cells.empty() ? 0 : *std::max_element(c.cells.begin(), c.cells.end()) + 1;
   std::vector<std::vector<std::uint64_t>> bucket(num_cells);
@@ -145,10 +147,8 @@ std::vector<std::uint64_t> matched_sample(const ScanCandidates& c, std::size_t q
       weight[k] = match.share(bounds.min_edges + k / bins, k % bins) * static_cast<double>(c.pairs.size()) /
                   static_cast<double>(bucket[k].size());
   std::vector<std::size_t> taken(num_cells, 0);
-  std::vector<std::uint64_t> out;
-  out.reserve(quota);
   std::vector<double> mass(num_cells);
-  while (out.size() < quota) {
+  for (std::size_t drawn = 0; drawn < quota; ++drawn) {
     double sum = 0;
     for (std::size_t k = 0; k < num_cells; ++k)
       sum += mass[k] = weight[k] * static_cast<double>(bucket[k].size() - taken[k]);
@@ -165,9 +165,8 @@ std::vector<std::uint64_t> matched_sample(const ScanCandidates& c, std::size_t q
       }
     auto& b = bucket[k];
     std::swap(b[taken[k]], b[taken[k] + uniform_below(rng, b.size() - taken[k])]);
-    out.push_back(b[taken[k]++]);
+    emit(b[taken[k]++]);
   }
-  return out;
 }
 
 }  // namespace
@@ -233,10 +232,7 @@ RouteSample sample_routes(const graph::ScanSet& scans, std::span<const std::stri
   for (std::size_t k = 0; k < index.size(); ++k) {
     const auto& sp = scans.paths_at(index[k]);
     const std::uint64_t n = scans.scan_at(index[k]).size();
-    const std::vector<std::uint64_t> chosen =
-        options.match ? matched_sample(candidates[k], quota[k], *options.match, b, rng)
-                      : uniform_sample(candidates[k].pairs, quota[k], rng);
-    for (const std::uint64_t pair : chosen) {
+    const auto emit = [&](std::uint64_t pair) {
       const auto start = static_cast<VertexId>(pair / n), goal = static_cast<VertexId>(pair % n);
       SampledRoute r;
       r.scan = index[k];
@@ -244,7 +240,11 @@ RouteSample sample_routes(const graph::ScanSet& scans, std::span<const std::stri
       r.heading = static_cast<double>(uniform_below(rng, 6284)) / 1000.0;  // 0.000 .. 6.283 < 2pi
       r.distance = round_to(sp.distance(start, goal), 100.0);
       out.routes.push_back(std::move(r));
-    }
+    };
+    if (options.match)
+      matched_sample(candidates[k], quota[k], *options.match, b, rng, emit);
+    else
+      uniform_sample(candidates[k].pairs, quota[k], rng, emit);
   }
   return out;
 }
