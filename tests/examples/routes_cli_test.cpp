@@ -87,4 +87,30 @@ TEST(RoutesCli, ExcludeFileNotR2RIsOneLineError) {
   EXPECT_EQ(r.err, "avln: error: " + bad.string() + ": path_id 7.path: expected a JSON array\n");
 }
 
+TEST(RoutesCli, AugmentMatchesTrainUnlessNoMatch) {
+  AVLN_REQUIRE_DATA();
+  const auto dir = avln::test::temp_dir("routes-cli-augment");
+  const auto matched = (dir / "matched.json").string(), uniform = (dir / "uniform.json").string();
+  const auto m = run_cli({"routes", "sample", "--connectivity", connectivity(), "--preset", "augment",
+                          "--count", "200", "--seed", "2", "--out", matched});
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_NE(m.out.find("wrote 200 routes over 61 scans"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("matching R2R_train.json)"), std::string::npos) << m.out;
+  const auto u = run_cli({"routes", "sample", "--connectivity", connectivity(), "--preset", "augment",
+                          "--count", "200", "--seed", "2", "--no-match", "--out", uniform});
+  ASSERT_EQ(u.exit_code, 0) << u.err;
+  EXPECT_NE(u.out.find("uniform)"), std::string::npos) << u.out;
+  EXPECT_NE(avln::graph::read_text_file(matched), avln::graph::read_text_file(uniform));
+}
+
+TEST(RoutesCli, EmptyMatchFileIsOneLineError) {
+  AVLN_REQUIRE_DATA();
+  const auto dir = avln::test::temp_dir("routes-cli-empty-match");
+  const auto empty = avln::test::write_file(dir / "empty.json", "[]");
+  const auto r = run_cli({"routes", "sample", "--connectivity", connectivity(), "--preset", "augment",
+                          "--count", "5", "--match", empty.string(), "--out", (dir / "x.json").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "avln: error: " + empty.string() + ": routes: empty: no reference routes to match\n");
+}
+
 }  // namespace
