@@ -1,0 +1,92 @@
+// What a navigator asks of a policy at one step of a batch: logits over each episode's candidates
+// plus STOP (STOP last, index = candidate count), given what the episode observes there.
+// Usage: class MyScorer : public avln::planners::Scorer { ... };
+//        avln::planners::Navigator nav(scans, my_scorer, options);  // drives any scorer
+//
+// A scorer may keep recurrent state per episode (e.g. an instruction encoding): begin() opens a
+// batch, score() is called once per lock-step step with the episodes still running, end() closes it.
+// Plain C++/Eigen types only: learned scorers (policy/) implement this without exposing libtorch.
+#pragma once
+
+#include <avln/graph/dataset.hpp>
+#include <avln/graph/panorama.hpp>
+#include <avln/graph/scan.hpp>
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <span>
+#include <vector>
+
+namespace avln::planners {
+
+using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Logits = Eigen::VectorXf;
+
+inline constexpr float kMaskedLogit = -std::numeric_limits<float>::infinity();
+
+// What one episode observes at one step. `panorama` (36 x F) and `candidates` (K x F, no STOP row)
+// are filled only when the scorer asks for features (Scorer::needs_features()).
+struct StepObservation {
+  std::size_t slot = 0;                 // position of the episode in the batch given to begin()
+  const graph::Episode* episode = nullptr;
+  const graph::Scan* scan = nullptr;
+  graph::VertexId viewpoint = graph::kNoVertex;
+  double heading = 0;                   // agent's snapped absolute heading
+  double elevation = 0;                 // agent's snapped elevation
+  int view_index = 12;
+  const std::vector<graph::Candidate>* candidates = nullptr;  // K navigable candidates, EnvDrop order
+  int teacher_action = -1;              // teacher's index in 0..K (K = STOP); -1 without a goal
+  double distance_to_goal = 0;          // metres; 0 without a goal
+  FeatureMatrix panorama;
+  FeatureMatrix candidate_features;
+
+  int stop_action() const { return static_cast<int>(candidates->size()); }
+};
+
+class Scorer {
+ public:
+  virtual ~Scorer() = default;
+
+  // Whether StepObservation::panorama / candidate_features must be filled (costly for big features).
+  virtual bool needs_features() const { return false; }
+  // Opens a batch. `episodes[i]` is slot i of every later call.
+  virtual void begin(std::span<const graph::Episode> episodes) = 0;
+  // One lock-step step for the episodes still running (ascending slots). Writes logits[j] (size K_j+1,
+  // STOP last) for observations[j]; -infinity marks an action the scorer rules out.
+  virtual void score(std::span<const StepObservation> observations, std::vector<Logits>& logits) = 0;
+  // Closes the batch.
+  virtual void end() {}
+};
+
+// Logit 0 for the teacher action, -infinity elsewhere. Needs episodes with goals.
+class TeacherScorer final : public Scorer {
+ public:
+  void begin(std::span<const graph::Episode> episodes) override;
+  void score(std::span<const StepObservation> observations, std::vector<Logits>& logits) override;
+};
+
+// Equal logits for every candidate and STOP.
+class UniformScorer final : public Scorer {
+ public:
+  void begin(std::span<const graph::Episode>) override {}
+  void score(std::span<const StepObservation> observations, std::vector<Logits>& logits) override;
+};
+
+// Independent uniform [0, 1) logits from a seeded std::mt19937_64; the same seed gives the same logits.
+class RandomScorer final : public Scorer {
+ public:
+  explicit RandomScorer(std::uint64_t seed) : rng_(seed) {}
+  void begin(std::span<const graph::Episode>) override {}
+  void score(std::span<const StepObservation> observations, std::vector<Logits>& logits) override;
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+// Uniform double in [0, 1) from the top 53 bits (the same on every standard library).
+inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+}  // namespace avln::planners
