@@ -1,7 +1,6 @@
+#include <algorithm>
 #include <avln/planners/error.hpp>
 #include <avln/planners/navigator.hpp>
-
-#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -107,7 +106,8 @@ std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode>
     const auto& scan = scans_->scan(episode.scan);
     const auto start = scan.find(episode.start());
     if (!start) throw Error(episode.instr_id, "viewpoint " + episode.start(), "unknown viewpoint");
-    EpisodeRun run{&scan, &scans_->paths(episode.scan), graph::DiscreteMotion(scan), graph::kNoVertex, {}, {}, {}, true};
+    EpisodeRun run{
+        &scan, &scans_->paths(episode.scan), graph::DiscreteMotion(scan), graph::kNoVertex, {}, {}, {}, true};
     if (episode.has_goal()) {
       const auto goal = scan.find(episode.goal());
       if (!goal) throw Error(episode.instr_id, "viewpoint " + episode.goal(), "unknown viewpoint");
@@ -146,7 +146,8 @@ std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode>
       obs.view_index = run.state.view_index;
       obs.candidates = &run.candidates;
       obs.teacher_action = teacher_action(run);
-      obs.distance_to_goal = run.goal == graph::kNoVertex ? 0.0 : run.paths->distance(run.state.viewpoint, run.goal);
+      obs.distance_to_goal =
+          run.goal == graph::kNoVertex ? 0.0 : run.paths->distance(run.state.viewpoint, run.goal);
       if (features) observations_->fill(obs);
       observations.push_back(std::move(obs));
     }
@@ -166,9 +167,15 @@ std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode>
                     "scorer returned " + std::to_string(logits[j].size()) + " logits for " +
                         std::to_string(obs.stop_action() + 1) + " actions");
       switch (options_.choice) {
-        case Choice::teacher: actions[j] = obs.teacher_action; break;
-        case Choice::sample: actions[j] = sample_action(logits[j], rng_); break;
-        case Choice::argmax: actions[j] = argmax_action(logits[j]); break;
+        case Choice::teacher:
+          actions[j] = obs.teacher_action;
+          break;
+        case Choice::sample:
+          actions[j] = sample_action(logits[j], rng_);
+          break;
+        case Choice::argmax:
+          actions[j] = argmax_action(logits[j]);
+          break;
       }
     }
     if (visitor) visitor->on_step(step, observations, logits, actions);
@@ -189,12 +196,13 @@ std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode>
 
   std::vector<graph::EpisodeResult> results;
   results.reserve(runs.size());
-  for (std::size_t i = 0; i < runs.size(); ++i) results.push_back({episodes[i].instr_id, std::move(runs[i].trajectory)});
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    results.push_back({episodes[i].instr_id, std::move(runs[i].trajectory)});
   return results;
 }
 
-std::vector<graph::EpisodeResult> Navigator::run_all(std::span<const graph::Episode> episodes, std::size_t batch_size,
-                                                     NavigatorVisitor* visitor) {
+std::vector<graph::EpisodeResult> Navigator::run_all(std::span<const graph::Episode> episodes,
+                                                     std::size_t batch_size, NavigatorVisitor* visitor) {
   if (batch_size == 0) throw Error("", "batch size", "must be positive");
   std::vector<graph::EpisodeResult> results;
   results.reserve(episodes.size());

@@ -5,7 +5,8 @@ namespace avln::planners {
 
 void TeacherScorer::begin(std::span<const graph::Episode> episodes) {
   for (const auto& episode : episodes)
-    if (!episode.has_goal()) throw Error(episode.instr_id, "goal", "the teacher scorer needs an episode with a goal");
+    if (!episode.has_goal())
+      throw Error(episode.instr_id, "goal", "the teacher scorer needs an episode with a goal");
 }
 
 void TeacherScorer::score(std::span<const StepObservation> observations, std::vector<Logits>& logits) {
@@ -19,7 +20,8 @@ void TeacherScorer::score(std::span<const StepObservation> observations, std::ve
 
 void UniformScorer::score(std::span<const StepObservation> observations, std::vector<Logits>& logits) {
   logits.resize(observations.size());
-  for (std::size_t j = 0; j < observations.size(); ++j) logits[j] = Logits::Zero(observations[j].stop_action() + 1);
+  for (std::size_t j = 0; j < observations.size(); ++j)
+    logits[j] = Logits::Zero(observations[j].stop_action() + 1);
 }
 
 void RandomScorer::score(std::span<const StepObservation> observations, std::vector<Logits>& logits) {

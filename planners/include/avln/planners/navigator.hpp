@@ -15,7 +15,6 @@
 #include <avln/graph/trajectory.hpp>
 #include <avln/planners/observation_source.hpp>
 #include <avln/planners/scorer.hpp>
-
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -33,7 +32,8 @@ class NavigatorVisitor {
   virtual void on_step(int /*step*/, std::span<const StepObservation> /*observations*/,
                        std::span<const Logits> /*logits*/, std::span<const int> /*actions*/) {}
   // After an episode moved from one viewpoint to another.
-  virtual void on_move(std::size_t /*slot*/, const graph::SimState& /*from*/, const graph::SimState& /*to*/) {}
+  virtual void on_move(std::size_t /*slot*/, const graph::SimState& /*from*/, const graph::SimState& /*to*/) {
+  }
   // When an episode ends: by STOP (stopped == true) or at the step limit.
   virtual void on_end(std::size_t /*slot*/, const graph::SimState& /*last*/, bool /*stopped*/) {}
 };
@@ -42,8 +42,8 @@ class Navigator {
  public:
   struct Options {
     Choice choice = Choice::argmax;
-    int max_steps = 35;         // EnvDrop's maxAction: moves before a forced end
-    std::uint64_t seed = 0;     // for Choice::sample
+    int max_steps = 35;      // EnvDrop's maxAction: moves before a forced end
+    std::uint64_t seed = 0;  // for Choice::sample
   };
 
   // `observations` may be null when the scorer needs no features. The referenced objects must

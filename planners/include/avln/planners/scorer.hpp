@@ -8,11 +8,10 @@
 // Plain C++/Eigen types only: learned scorers (policy/) implement this without exposing libtorch.
 #pragma once
 
+#include <Eigen/Core>
 #include <avln/graph/dataset.hpp>
 #include <avln/graph/panorama.hpp>
 #include <avln/graph/scan.hpp>
-
-#include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -30,16 +29,16 @@ inline constexpr float kMaskedLogit = -std::numeric_limits<float>::infinity();
 // What one episode observes at one step. `panorama` (36 x F) and `candidates` (K x F, no STOP row)
 // are filled only when the scorer asks for features (Scorer::needs_features()).
 struct StepObservation {
-  std::size_t slot = 0;                 // position of the episode in the batch given to begin()
+  std::size_t slot = 0;  // position of the episode in the batch given to begin()
   const graph::Episode* episode = nullptr;
   const graph::Scan* scan = nullptr;
   graph::VertexId viewpoint = graph::kNoVertex;
-  double heading = 0;                   // agent's snapped absolute heading
-  double elevation = 0;                 // agent's snapped elevation
+  double heading = 0;    // agent's snapped absolute heading
+  double elevation = 0;  // agent's snapped elevation
   int view_index = 12;
   const std::vector<graph::Candidate>* candidates = nullptr;  // K navigable candidates, EnvDrop order
-  int teacher_action = -1;              // teacher's index in 0..K (K = STOP); -1 without a goal
-  double distance_to_goal = 0;          // metres; 0 without a goal
+  int teacher_action = -1;      // teacher's index in 0..K (K = STOP); -1 without a goal
+  double distance_to_goal = 0;  // metres; 0 without a goal
   FeatureMatrix panorama;
   FeatureMatrix candidate_features;
 
