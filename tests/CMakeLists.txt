@@ -12,21 +12,30 @@ target_compile_definitions(avln_test_support PUBLIC AVLN_DEFAULT_DATA="${AVLN_DE
 target_link_libraries(avln_test_support PUBLIC avln::graph GTest::gtest rapidcheck_gtest fmt::fmt)
 
 # avln_add_test_suite(<layer> <libs...>): one gtest executable per layer from tests/<layer>/*.cpp.
+# ENVIRONMENT <VAR=value...> after the libraries sets the tests' environment.
 function(avln_add_test_suite layer)
+  cmake_parse_arguments(ARG "" "" "ENVIRONMENT" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp")
   if(NOT sources)
     return()
   endif()
   add_executable(${layer}_tests ${sources})
   target_compile_options(${layer}_tests PRIVATE ${AVLN_WARNINGS} -Wno-conversion)
-  target_link_libraries(${layer}_tests PRIVATE avln_test_support GTest::gtest_main rapidcheck_gtest avln_internal ${ARGN})
-  gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+  target_link_libraries(${layer}_tests PRIVATE avln_test_support GTest::gtest_main rapidcheck_gtest avln_internal ${ARG_UNPARSED_ARGUMENTS})
+  if(ARG_ENVIRONMENT)
+    gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer} ENVIRONMENT "${ARG_ENVIRONMENT}")
+  else()
+    gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+  endif()
 endfunction()
 
 avln_add_test_suite(graph)
 avln_add_test_suite(evaluation avln::evaluation)
 avln_add_test_suite(planners avln::planners avln::evaluation)
 avln_add_test_suite(examples)
+if(TARGET avln::policy)
+  avln_add_test_suite(policy avln::policy avln::evaluation ENVIRONMENT OMP_NUM_THREADS=1)
+endif()
 
 if(AVLN_BUILD_BENCHMARKS)
   add_subdirectory(bench)

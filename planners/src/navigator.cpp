@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <avln/planners/error.hpp>
 #include <avln/planners/navigator.hpp>
+#include <avln/planners/teacher.hpp>
 #include <cmath>
 #include <string>
 
@@ -24,10 +25,8 @@ graph::TrajectoryEntry entry(const graph::Scan& scan, const graph::SimState& s) 
 
 int teacher_action(const EpisodeRun& run) {
   if (run.goal == graph::kNoVertex) return -1;
-  const graph::VertexId next = run.paths->next_hop(run.state.viewpoint, run.goal);
-  for (std::size_t k = 0; k < run.candidates.size(); ++k)
-    if (run.candidates[k].viewpoint == next) return static_cast<int>(k);
-  return static_cast<int>(run.candidates.size());  // at the goal, or the goal is unreachable
+  return static_cast<int>(
+      Teacher(*run.scan, *run.paths).candidate_index(run.candidates, run.state.viewpoint, run.goal));
 }
 
 }  // namespace

@@ -298,13 +298,13 @@ void Follower::score(std::span<const planners::StepObservation> observations,
   std::vector<double> headings, elevations;
   for (const auto& obs : observations) {
     if (obs.panorama.rows() != graph::kViewCount || obs.panorama.cols() != f ||
-        obs.candidate_features.cols() != f || obs.candidate_features.rows() != obs.stop_action())
+        obs.candidate_features.cols() != f || obs.candidate_features.rows() != obs.stop_action() + 1)
       throw Error(
           obs.episode ? obs.episode->instr_id : "", "observation " + obs.scan->viewpoint_id(obs.viewpoint),
           "features of shape " + std::to_string(obs.panorama.rows()) + "x" +
               std::to_string(obs.panorama.cols()) + " and " + std::to_string(obs.candidate_features.rows()) +
               "x" + std::to_string(obs.candidate_features.cols()) + ", the follower expects 36x" +
-              std::to_string(f) + " and " + std::to_string(obs.stop_action()) + "x" + std::to_string(f));
+              std::to_string(f) + " and " + std::to_string(obs.stop_action() + 1) + "x" + std::to_string(f));
     width = std::max<std::int64_t>(width, obs.stop_action() + 1);
     slots.push_back(static_cast<std::int64_t>(obs.slot));
     headings.push_back(obs.heading);
@@ -317,9 +317,8 @@ void Follower::score(std::span<const planners::StepObservation> observations,
   for (std::int64_t j = 0; j < n; ++j) {
     const auto& obs = observations[j];
     std::memcpy(panorama[j].data_ptr<float>(), obs.panorama.data(), sizeof(float) * graph::kViewCount * f);
-    if (obs.stop_action() > 0)
-      std::memcpy(candidates[j].data_ptr<float>(), obs.candidate_features.data(),
-                  sizeof(float) * obs.stop_action() * f);
+    std::memcpy(candidates[j].data_ptr<float>(), obs.candidate_features.data(),
+                sizeof(float) * (obs.stop_action() + 1) * f);
     for (std::int64_t k = obs.stop_action() + 1; k < width; ++k) pad[j][k] = true;
   }
   const torch::AutoGradMode grad_mode(m.recording);

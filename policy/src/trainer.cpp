@@ -1,6 +1,7 @@
 #include <avln/detail/json.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/planners/navigator.hpp>
+#include <avln/planners/seeded_random.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/trainer.hpp>
 #include <sstream>
@@ -58,16 +59,20 @@ class RolloutRecorder : public planners::NavigatorVisitor {
   const TrainOptions& options_;
 };
 
-std::uint64_t bounded(std::mt19937_64& rng, std::uint64_t n) {  // uniform in [0, n), rejection sampling
-  const std::uint64_t limit =
-      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
-  for (;;) {
-    const std::uint64_t x = rng();
-    if (x < limit) return x % n;
+}  // namespace
+
+void check_observations(const graph::ScanSet& scans, const planners::ObservationSource& observations,
+                        std::span<const graph::Episode> episodes, const std::string& source) {
+  for (const auto& e : episodes) {
+    if (!scans.contains(e.scan)) throw Error(source, e.instr_id, "unknown scan " + e.scan);
+    const auto& scan = scans.scan(e.scan);
+    const auto start = scan.find(e.start());
+    if (!start) throw Error(source, e.instr_id, "unknown viewpoint " + e.start());
+    if (!observations.has(scan, *start))
+      throw Error(source, e.instr_id,
+                  "no observations for scan " + e.scan + " (viewpoint " + e.start() + ")");
   }
 }
-
-}  // namespace
 
 std::string TrainOptions::to_json() const {
   avln::detail::JsonWriter w;
@@ -141,7 +146,8 @@ struct FollowerTrainer::State {
       if (position == order.size()) {  // new pass: Fisher-Yates with our own bounded draw
         order.resize(train.size());
         for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int64_t>(i);
-        for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[bounded(data_rng, i)]);
+        for (std::size_t i = order.size(); i > 1; --i)
+          std::swap(order[i - 1], order[planners::uniform_below(data_rng, i)]);
         position = 0;
       }
       batch.push_back(train[static_cast<std::size_t>(order[position++])]);
@@ -224,6 +230,7 @@ FollowerTrainer::FollowerTrainer(Follower& follower, const graph::ScanSet& scans
   for (const auto& e : train)
     if (!e.has_goal()) throw Error(e.instr_id, "goal", "training needs episodes with goals");
   if (options.batch < 1) throw Error("", "batch", "must be positive");
+  check_observations(scans, observations, train, "training set");
   if (observations.feature_size() != follower.config().feature_size)
     throw Error("", "observations",
                 "feature size " + std::to_string(observations.feature_size()) +
@@ -244,6 +251,10 @@ FollowerTrainer::~FollowerTrainer() = default;
 long long FollowerTrainer::iteration() const noexcept { return state_->iteration; }
 const TrainOptions& FollowerTrainer::options() const noexcept { return state_->options; }
 Follower& FollowerTrainer::follower() noexcept { return *state_->follower; }
+const graph::ScanSet& FollowerTrainer::scans() const noexcept { return *state_->scans; }
+const planners::ObservationSource& FollowerTrainer::observations() const noexcept {
+  return *state_->observations;
+}
 
 IterationLosses FollowerTrainer::step() {
   auto& s = *state_;

@@ -26,8 +26,8 @@ using Logits = Eigen::VectorXf;
 
 inline constexpr float kMaskedLogit = -std::numeric_limits<float>::infinity();
 
-// What one episode observes at one step. `panorama` (36 x F) and `candidates` (K x F, no STOP row)
-// are filled only when the scorer asks for features (Scorer::needs_features()).
+// What one episode observes at one step. `panorama` (36 x F) and `candidate_features` ((K + 1) x F,
+// row K = STOP, all zeros) are filled only when the scorer asks for features (Scorer::needs_features()).
 struct StepObservation {
   std::size_t slot = 0;  // position of the episode in the batch given to begin()
   const graph::Episode* episode = nullptr;

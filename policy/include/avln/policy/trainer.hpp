@@ -48,6 +48,11 @@ struct IterationLosses {
   double total = 0;      // what was minimised
 };
 
+// Throws policy::Error("<source>", instr_id, ...) for an episode whose scan or start is unknown or has
+// no observations.
+void check_observations(const graph::ScanSet& scans, const planners::ObservationSource& observations,
+                        std::span<const graph::Episode> episodes, const std::string& source);
+
 class FollowerTrainer {
  public:
   // The referenced objects must outlive the trainer. Throws policy::Error for an empty training set,
@@ -64,6 +69,8 @@ class FollowerTrainer {
   long long iteration() const noexcept;
   const TrainOptions& options() const noexcept;
   Follower& follower() noexcept;
+  const graph::ScanSet& scans() const noexcept;
+  const planners::ObservationSource& observations() const noexcept;
 
   // Everything needed to continue bit-exactly, written atomically (temporary file + rename).
   void save_checkpoint(const std::filesystem::path& file) const;

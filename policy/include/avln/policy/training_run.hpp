@@ -1,0 +1,63 @@
+// A training run in a folder: iterations of a FollowerTrainer with progress on a stream, one JSON line
+// per report in log.jsonl, validation every N iterations on each validation set, the latest
+// checkpoint (checkpoint.pt, resumable) and the best follower by success rate (best.pt), all written
+// atomically. A folder holding a different run is refused unless overwriting.
+// Usage: avln::policy::run_training(trainer, {{"val_seen", episodes}}, validator,
+//                                   {.dir = "runs/a", .iterations = 2000, .identity = json}, std::cout);
+#pragma once
+
+#include <avln/graph/dataset.hpp>
+#include <avln/graph/trajectory.hpp>
+#include <avln/policy/trainer.hpp>
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace avln::policy {
+
+struct ValidationSet {
+  std::string name;
+  std::vector<graph::Episode> episodes;
+};
+
+struct ValidationScore {
+  double success_rate = 0;
+  double spl = 0;
+};
+
+// Scores the argmax trajectories of one validation set (e.g. with evaluation::Evaluator).
+using Validator =
+    std::function<ValidationScore(const ValidationSet&, const std::vector<graph::EpisodeResult>&)>;
+
+struct RunOptions {
+  std::filesystem::path dir;
+  long long iterations = 1000;  // total, counting those of a resumed run
+  long long validate_every = 100;
+  long long report_every = 10;
+  std::size_t validation_batch = 64;
+  bool resume = false;
+  bool overwrite = false;
+  std::string identity;  // JSON naming what defines the run (data, model, options), kept as run.json
+};
+
+struct RunSummary {
+  long long iterations = 0;
+  long long best_iteration = -1;
+  double best_success_rate = -1;  // of the first validation set
+  double seconds = 0;             // of this invocation
+};
+
+// Throws policy::Error naming the folder when it holds another run (or any run, without resume or
+// overwrite), or when resuming without a checkpoint. Best = highest SR on the first validation set.
+RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSet>& validation,
+                        const Validator& validator, const RunOptions& options, std::ostream& progress);
+
+// The argmax trajectories of the follower on `episodes` (evaluation mode).
+std::vector<graph::EpisodeResult> run_follower(Follower& follower, const graph::ScanSet& scans,
+                                               const planners::ObservationSource& observations,
+                                               std::span<const graph::Episode> episodes, std::size_t batch,
+                                               int max_steps = 35);
+
+}  // namespace avln::policy

@@ -1,0 +1,151 @@
+#include <fmt/format.h>
+
+#include <avln/detail/json.hpp>
+#include <avln/graph/io.hpp>
+#include <avln/planners/navigator.hpp>
+#include <avln/policy/error.hpp>
+#include <avln/policy/training_run.hpp>
+#include <chrono>
+
+namespace avln::policy {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const kRunFiles[] = {"run.json", "log.jsonl", "checkpoint.pt", "best.pt", "best.json"};
+
+// Prepares the folder; returns true when a run is resumed.
+void prepare_dir(const RunOptions& o) {
+  const auto identity_file = o.dir / "run.json";
+  if (fs::exists(identity_file)) {
+    const std::string held = graph::read_text_file(identity_file);
+    if (o.overwrite) {
+      for (const char* name : kRunFiles) fs::remove(o.dir / name);
+    } else if (held != o.identity) {
+      throw Error(o.dir.string(), "run.json", "the folder holds another run (use --overwrite to replace it)");
+    } else if (!o.resume) {
+      throw Error(o.dir.string(), "run.json",
+                  "the folder holds this run already (use --resume or --overwrite)");
+    }
+  } else if (o.resume) {
+    throw Error(o.dir.string(), "run.json", "no run to resume");
+  }
+  fs::create_directories(o.dir);
+  if (!fs::exists(identity_file)) graph::write_text_file_atomic(identity_file, o.identity);
+}
+
+std::string duration(double seconds) {
+  const auto s = static_cast<long long>(seconds + 0.5);
+  return s >= 3600 ? fmt::format("{}h{:02}m", s / 3600, s / 60 % 60)
+                   : fmt::format("{}m{:02}s", s / 60, s % 60);
+}
+
+}  // namespace
+
+std::vector<graph::EpisodeResult> run_follower(Follower& follower, const graph::ScanSet& scans,
+                                               const planners::ObservationSource& observations,
+                                               std::span<const graph::Episode> episodes, std::size_t batch,
+                                               int max_steps) {
+  const bool was_training = follower.training();
+  follower.set_training(false);
+  planners::Navigator nav(scans, follower, {.choice = planners::Choice::argmax, .max_steps = max_steps},
+                          &observations);
+  auto results = nav.run_all(episodes, batch);
+  follower.set_training(was_training);
+  return results;
+}
+
+RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSet>& validation,
+                        const Validator& validator, const RunOptions& o, std::ostream& progress) {
+  prepare_dir(o);
+  const auto checkpoint = o.dir / "checkpoint.pt";
+  const auto best_file = o.dir / "best.json";
+  RunSummary summary;
+  if (o.resume && fs::exists(o.dir / "checkpoint.pt")) {
+    trainer.load_checkpoint(checkpoint);
+    if (fs::exists(best_file)) {
+      simdjson::dom::parser parser;
+      const std::string text = graph::read_text_file(best_file);
+      const auto obj = detail::object<Error>(detail::parse_json<Error>(parser, text, best_file.string()),
+                                             best_file.string(), "");
+      summary.best_iteration = detail::integer<Error>(
+          detail::field<Error>(obj, "iteration", best_file.string(), ""), best_file.string(), "iteration");
+      summary.best_success_rate =
+          detail::number<Error>(detail::field<Error>(obj, "success_rate", best_file.string(), ""),
+                                best_file.string(), "success_rate");
+    }
+    progress << "resumed " << o.dir.string() << " at iteration " << trainer.iteration() << "\n";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto last_report = start;
+  long long reported_at = trainer.iteration();
+  IterationLosses sum;
+  const long long first = trainer.iteration();
+  while (trainer.iteration() < o.iterations) {
+    const auto losses = trainer.step();
+    sum.imitation += losses.imitation;
+    sum.a2c += losses.a2c;
+    sum.total += losses.total;
+    const long long it = trainer.iteration();
+    const bool validate = !validation.empty() && (it % o.validate_every == 0 || it == o.iterations);
+    if (!validate && it % o.report_every != 0 && it != o.iterations) continue;
+
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    const double window = std::chrono::duration<double>(now - last_report).count();
+    const auto n = static_cast<double>(it - reported_at);
+    const double rate = n / std::max(window, 1e-9);
+    const double left =
+        static_cast<double>(o.iterations - it) / std::max(static_cast<double>(it - first) / elapsed, 1e-9);
+    detail::JsonWriter line;
+    line.raw("{").key("iteration").num(it).raw(", ").key("imitation").num(sum.imitation / n).raw(", ");
+    line.key("a2c").num(sum.a2c / n).raw(", ").key("loss").num(sum.total / n).raw(", ");
+    line.key("it_per_s").num(rate).raw(", ").key("elapsed_s").num(elapsed);
+    std::string text = fmt::format("iter {}/{}  il {:.4f}  a2c {:.4f}  {:.2f} it/s  left {}", it,
+                                   o.iterations, sum.imitation / n, sum.a2c / n, rate, duration(left));
+    if (validate) {
+      trainer.save_checkpoint(checkpoint);
+      line.raw(", ").key("val").raw("{");
+      for (std::size_t v = 0; v < validation.size(); ++v) {
+        const auto results =
+            run_follower(trainer.follower(), trainer.scans(), trainer.observations(), validation[v].episodes,
+                         o.validation_batch, trainer.options().max_steps);
+        const auto score = validator(validation[v], results);
+        if (v) line.raw(", ");
+        line.key(validation[v].name).raw("{").key("success_rate").num(score.success_rate).raw(", ");
+        line.key("spl").num(score.spl).raw("}");
+        text += fmt::format("  {} SR {:.3f} SPL {:.3f}", validation[v].name, score.success_rate, score.spl);
+        if (v == 0 && score.success_rate > summary.best_success_rate) {
+          summary.best_success_rate = score.success_rate;
+          summary.best_iteration = it;
+          trainer.follower().save(o.dir / "best.pt");
+          detail::JsonWriter best;
+          best.raw("{")
+              .key("iteration")
+              .num(it)
+              .raw(", ")
+              .key("success_rate")
+              .num(score.success_rate)
+              .raw("}\n");
+          graph::write_text_file_atomic(best_file, best.take());
+          text += " (best)";
+        }
+      }
+      line.raw("}");
+    }
+    line.raw("}\n");
+    std::string log =
+        fs::exists(o.dir / "log.jsonl") ? graph::read_text_file(o.dir / "log.jsonl") : std::string();
+    graph::write_text_file_atomic(o.dir / "log.jsonl", log + line.take());
+    progress << text << "\n" << std::flush;
+    sum = {};
+    reported_at = it;
+    last_report = std::chrono::steady_clock::now();
+  }
+  trainer.save_checkpoint(checkpoint);
+  summary.iterations = trainer.iteration();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace avln::policy
