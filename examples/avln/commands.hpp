@@ -10,6 +10,9 @@ namespace avln::cli {
 // the one-line message and exits 1.
 void add_graph_command(CLI::App& app);
 void add_baseline_command(CLI::App& app);
+// Learned policies (built with AVLN_WITH_TORCH).
+void add_train_command(CLI::App& app);
+void add_run_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_synth_command(CLI::App& app);

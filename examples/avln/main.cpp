@@ -1,7 +1,6 @@
 // avln: graph statistics, evaluation, baseline agents, synthetic worlds, route sampling.
 // Usage: avln --help
 #include <avln/graph/error.hpp>
-
 #include <cstdio>
 #include <exception>
 
@@ -12,6 +11,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   avln::cli::add_graph_command(app);
   avln::cli::add_baseline_command(app);
+#ifdef AVLN_WITH_POLICY
+  avln::cli::add_train_command(app);
+  avln::cli::add_run_command(app);
+#endif
   avln::cli::add_demo_command(app);
   avln::cli::add_eval_command(app);
   avln::cli::add_synth_command(app);

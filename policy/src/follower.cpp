@@ -1,3 +1,5 @@
+#include <malloc.h>
+
 #include <avln/detail/json.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/policy/error.hpp>
@@ -139,6 +141,7 @@ void write_follower(torch::serialize::OutputArchive& archive, const Follower::Im
   std::string words;
   for (const auto& w : impl.config.vocabulary) words += w + '\n';
   archive.write("follower/vocabulary", c10::IValue(words));
+  archive.write("follower/observations", c10::IValue(impl.config.observations));
   for (const auto& p : impl.net->named_parameters()) archive.write("follower/" + p.key(), p.value());
 }
 
@@ -151,7 +154,7 @@ FollowerConfig read_follower_config(torch::serialize::InputArchive& archive, con
     vocabulary.push_back(words.substr(b, e - b));
   }
   return FollowerConfig::from_json(read_string(archive, "follower/config", file), std::move(vocabulary),
-                                   file);
+                                   read_string(archive, "follower/observations", file), file);
 }
 
 void read_parameters(torch::serialize::InputArchive& archive, Net& net, const std::string& file) {
@@ -187,7 +190,7 @@ std::string FollowerConfig::to_json() const {
 }
 
 FollowerConfig FollowerConfig::from_json(const std::string& json, std::vector<std::string> vocabulary,
-                                         const std::string& source) {
+                                         std::string observations, const std::string& source) {
   simdjson::dom::parser parser;
   const auto obj =
       avln::detail::object<Error>(avln::detail::parse_json<Error>(parser, json, source), source, "config");
@@ -201,6 +204,7 @@ FollowerConfig FollowerConfig::from_json(const std::string& json, std::vector<st
   };
   FollowerConfig c;
   c.vocabulary = std::move(vocabulary);
+  c.observations = std::move(observations);
   c.feature_size = integer("feature_size");
   c.angle_size = integer("angle_size");
   c.word_embedding = integer("word_embedding");
@@ -239,6 +243,13 @@ Follower::Follower(FollowerConfig config, InstructionEncoder encode, std::uint64
   torch::manual_seed(seed);
   impl_->net = detail::Net(impl_->config);
   impl_->net->eval();
+}
+
+void Follower::configure_runtime(int threads) {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+  torch::set_num_threads(std::max(threads, 1));
 }
 
 Follower::~Follower() = default;

@@ -340,6 +340,9 @@ void FollowerTrainer::load_checkpoint(const std::filesystem::path& file) {
     throw Error(
         path, "follower config",
         "the checkpoint holds a model of another size: " + stored.to_json() + " vs " + mine.to_json());
+  if (stored.observations != mine.observations)
+    throw Error(path, "observations",
+                "the checkpoint was trained on other observations: " + stored.observations);
   const auto options = TrainOptions::from_json(detail::read_string(archive, "trainer/options", path), path);
   if (!(options == s.options))
     throw Error(path, "training options",

@@ -26,12 +26,14 @@ struct FollowerConfig {
   double dropout = 0.5;
   double feature_dropout = 0.4;
   int max_instruction_length = 80;  // maxInput, tokens including <BOS> and <EOS>
+  std::string observations;         // the caller's description of the features (stored, compared on resume)
 
   bool operator==(const FollowerConfig&) const = default;
-  // One-line JSON of every field but the vocabulary, and its inverse (throws policy::Error naming `source`).
+  // One-line JSON of the sizes (every field but the vocabulary and the observations), and its inverse
+  // (throws policy::Error naming `source`).
   std::string to_json() const;
   static FollowerConfig from_json(const std::string& json, std::vector<std::string> vocabulary,
-                                  const std::string& source);
+                                  std::string observations, const std::string& source);
 };
 
 // Token ids of an instruction ([<BOS>] + words + [<EOS>], padded with 0 or not), at most
@@ -64,6 +66,10 @@ class Follower final : public planners::Scorer {
   void save(const std::filesystem::path& file) const;
   // Throws policy::Error naming the file for a corrupt file or parameters of the wrong shape.
   static Follower load(const std::filesystem::path& file, InstructionEncoder encode);
+
+  // Sets the libtorch CPU threads and glibc malloc's thresholds (dependencies.md section 5: big freed
+  // tensor buffers are kept instead of being returned to the OS). Call once at start-up.
+  static void configure_runtime(int threads);
 
   struct Impl;
   Impl& impl() noexcept { return *impl_; }  // for the training code of this layer

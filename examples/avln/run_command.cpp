@@ -1,0 +1,79 @@
+// `avln run`: a trained follower (checkpoint) on R2R-format episodes, writing official results.
+#include <avln/evaluation/evaluator.hpp>
+#include <avln/evaluation/results.hpp>
+#include <avln/graph/dataset.hpp>
+#include <avln/policy/instruction_encoder.hpp>
+#include <avln/policy/trainer.hpp>
+#include <avln/policy/training_run.hpp>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "commands.hpp"
+#include "follower_data.hpp"
+
+namespace avln::cli {
+namespace {
+
+struct RunCliOptions {
+  std::string checkpoint, data, episodes, out;
+  std::size_t batch = 64;
+  int threads = 1;
+  int max_steps = 35;
+  std::string variant = "mp";
+};
+
+void run(const RunCliOptions& o) {
+  policy::Follower::configure_runtime(o.threads);
+  const std::filesystem::path data = o.data;
+  const auto dataset = graph::Dataset::load(o.episodes);
+  const auto scans = graph::ScanSet::load(data / "connectivity", dataset.scans());
+  dataset.validate(scans);
+  // Load once to read the config, then again with the encoder of the stored vocabulary.
+  auto follower = policy::Follower::load(o.checkpoint, {});
+  auto vocabulary = policy::follower_vocabulary(follower.config(), o.checkpoint);
+  follower = policy::Follower::load(
+      o.checkpoint, policy::vocabulary_encoder(
+                        vocabulary, static_cast<std::size_t>(follower.config().max_instruction_length)));
+  const auto observations =
+      FollowerObservations::from_spec(data / "BBox", scans, follower.config().observations, o.checkpoint);
+  if (observations.features->feature_size() != follower.config().feature_size)
+    throw policy::Error(o.checkpoint, "observations", "feature size differs from the follower's");
+  policy::check_observations(scans, *observations.features, dataset.episodes(), o.episodes);
+  const auto start = std::chrono::steady_clock::now();
+  const auto results =
+      policy::run_follower(follower, scans, *observations.features, dataset.episodes(), o.batch, o.max_steps);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  evaluation::write_results(o.out, results);
+  std::printf("%zu episodes in %.2f s (%.1f episodes/s) -> %s\n", results.size(), seconds,
+              static_cast<double>(results.size()) / seconds, o.out.c_str());
+  bool goals = !dataset.episodes().empty();
+  for (const auto& e : dataset.episodes()) goals = goals && e.has_goal();
+  if (goals) {
+    const evaluation::Evaluator ev(scans, dataset.episodes(),
+                                   {.variant = evaluation::parse_variant(o.variant)});
+    const auto s = ev.evaluate(results, o.out).summary;
+    std::printf("SR %.4f  SPL %.4f  NE %.3f  TL %.3f  OSR %.4f (%s rules, %zu scored)\n", s.success_rate,
+                s.spl, s.nav_error, s.length, s.oracle_success_rate, o.variant.c_str(), s.num_scored);
+  }
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto o = std::make_shared<RunCliOptions>();
+  auto* cmd = app.add_subcommand("run", "run a trained follower on episodes and write official results");
+  cmd->add_option("--checkpoint", o->checkpoint, "follower checkpoint (best.pt or checkpoint.pt of a run)")
+      ->required();
+  cmd->add_option("--data", o->data, "folder with connectivity/ and BBox/")->required();
+  cmd->add_option("--episodes", o->episodes, "R2R-format file")->required();
+  cmd->add_option("--out", o->out, "results JSON (official format)")->required();
+  cmd->add_option("--batch", o->batch, "episodes per lock-step batch")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
+  cmd->add_option("--max-steps", o->max_steps, "moves per episode");
+  cmd->add_option("--variant", o->variant, "evaluation id rules for the summary: mp | envdrop")
+      ->check(CLI::IsMember({"mp", "envdrop"}));
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace avln::cli
