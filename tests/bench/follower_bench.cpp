@@ -1,0 +1,134 @@
+// Follower speed on the embedded synthetic world: training iterations per second (teacher forcing,
+// and the IL + A2C mixture) and inference episodes per second, on 1 libtorch thread.
+// The PyTorch peer is tests/bench/python/follower_reference.py (same model sizes and batch).
+// Usage: build/tests/bench/follower_bench [--benchmark_filter=Train]
+#include <benchmark/benchmark.h>
+
+#include <avln/graph/dataset.hpp>
+#include <avln/graph/panorama.hpp>
+#include <avln/graph/synthetic_world.hpp>
+#include <avln/graph/tokenizer.hpp>
+#include <avln/planners/navigator.hpp>
+#include <avln/policy/instruction_encoder.hpp>
+#include <avln/policy/trainer.hpp>
+#include <avln/policy/training_run.hpp>
+#include <filesystem>
+#include <memory>
+
+namespace {
+
+using namespace avln;
+
+constexpr int kVisual = 256;  // feature columns before the 128 angle columns
+constexpr int kBatch = 16;
+
+// Deterministic pseudo-random view features (the model's cost does not depend on their values).
+class RandomFeatures final : public planners::ObservationSource {
+ public:
+  int feature_size() const override { return kVisual + graph::kAngleFeatureSize; }
+  bool has(const graph::Scan&, graph::VertexId) const override { return true; }
+  void fill(planners::StepObservation& obs) const override {
+    const int f = feature_size();
+    obs.panorama.resize(graph::kViewCount, f);
+    std::uint64_t h = obs.viewpoint * 0x9E3779B97F4A7C15ull + 1;
+    for (int i = 0; i < graph::kViewCount; ++i) {
+      for (int d = 0; d < kVisual; ++d) {
+        h ^= h >> 31, h *= 0xbf58476d1ce4e5b9ull;
+        obs.panorama(i, d) = static_cast<float>(h >> 40) * 0x1.0p-24f;
+      }
+      const auto a = graph::angle_feature(graph::view_heading(i) - graph::view_heading(obs.view_index),
+                                          graph::view_elevation(i));
+      std::copy(a.begin(), a.end(), obs.panorama.row(i).data() + kVisual);
+    }
+    const auto& cands = *obs.candidates;
+    obs.candidate_features = planners::FeatureMatrix::Zero(static_cast<long>(cands.size()) + 1, f);
+    for (std::size_t k = 0; k < cands.size(); ++k) {
+      obs.candidate_features.row(k).head(kVisual) = obs.panorama.row(cands[k].point_id).head(kVisual);
+      const auto a = graph::angle_feature(cands[k].heading, cands[k].elevation);
+      std::copy(a.begin(), a.end(), obs.candidate_features.row(k).data() + kVisual);
+    }
+  }
+};
+
+struct World {
+  World() {
+    const auto dir = std::filesystem::temp_directory_path() / "avln_follower_bench_world";
+    graph::SyntheticWorld::generate({.seed = 1}).write(dir);
+    scans = std::make_unique<graph::ScanSet>(graph::ScanSet::load(dir / "connectivity"));
+    train = std::make_unique<graph::Dataset>(graph::Dataset::load(dir / "R2R" / "R2R_train.json"));
+    vocabulary = std::make_shared<const graph::Vocabulary>(graph::Vocabulary::build({train.get()}, 1));
+  }
+  policy::Follower follower() const {
+    policy::FollowerConfig c;
+    c.vocabulary = vocabulary->tokens();
+    c.feature_size = features.feature_size();
+    return policy::Follower(c, policy::vocabulary_encoder(vocabulary, 80), 1);
+  }
+  std::unique_ptr<graph::ScanSet> scans;
+  std::unique_ptr<graph::Dataset> train;
+  std::shared_ptr<const graph::Vocabulary> vocabulary;
+  RandomFeatures features;
+};
+
+const World& world() {
+  static const World w;
+  return w;
+}
+
+void train_bench(benchmark::State& state, policy::Feedback feedback) {
+  policy::Follower::configure_runtime(1);
+  const auto& w = world();
+  auto f = w.follower();
+  policy::FollowerTrainer t(f, *w.scans, w.features, w.train->episodes(),
+                            {.batch = kBatch, .feedback = feedback, .learning_rate = 1e-4});
+  t.step();  // warm-up
+  for (auto _ : state) benchmark::DoNotOptimize(t.step());
+  state.counters["it/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_TrainTeacher(benchmark::State& state) { train_bench(state, policy::Feedback::teacher); }
+void BM_TrainMix(benchmark::State& state) { train_bench(state, policy::Feedback::mix); }
+
+// Evaluation-mode rollouts of 64 episodes along the teacher's route (an untrained argmax policy would
+// stop or wander at random lengths; the model's work per step is the same).
+void BM_Inference(benchmark::State& state) {
+  policy::Follower::configure_runtime(1);
+  const auto& w = world();
+  auto f = w.follower();
+  const auto& episodes = w.train->episodes();
+  const std::span<const graph::Episode> batch(episodes.data(), 64);
+  planners::Navigator nav(*w.scans, f, {.choice = planners::Choice::teacher}, &w.features);
+  for (auto _ : state) benchmark::DoNotOptimize(nav.run(batch));
+  state.counters["episodes/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * batch.size()), benchmark::Counter::kIsRate);
+}
+
+// Mean steps per episode and candidates per step of the teacher rollouts (inputs of the Python peer).
+void BM_RolloutShape(benchmark::State& state) {
+  const auto& w = world();
+  struct Shape : planners::NavigatorVisitor {
+    double steps = 0, candidates = 0;
+    void on_step(int, std::span<const planners::StepObservation> obs, std::span<const planners::Logits>,
+                 std::span<const int>) override {
+      for (const auto& o : obs) steps += 1, candidates += o.stop_action();
+    }
+  } shape;
+  planners::TeacherScorer teacher;
+  for (auto _ : state) {
+    shape = {};
+    planners::Navigator(*w.scans, teacher, {}).run(w.train->episodes(), &shape);
+  }
+  const auto n = static_cast<double>(w.train->episodes().size());
+  state.counters["steps_per_episode"] = shape.steps / n;
+  state.counters["candidates_per_step"] = shape.candidates / shape.steps;
+}
+
+BENCHMARK(BM_TrainTeacher)->Unit(benchmark::kMillisecond)->MinTime(5);
+BENCHMARK(BM_TrainMix)->Unit(benchmark::kMillisecond)->MinTime(5);
+BENCHMARK(BM_Inference)->Unit(benchmark::kMillisecond)->MinTime(5);
+BENCHMARK(BM_RolloutShape)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
