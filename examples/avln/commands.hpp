@@ -16,5 +16,6 @@ void add_run_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
+void add_observations_command(CLI::App& app);
 
 }  // namespace avln::cli
