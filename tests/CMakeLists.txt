@@ -50,4 +50,8 @@ add_test(NAME install.consumer
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)
 if(TARGET examples_tests)
   add_dependencies(examples_tests avln)
+  if(TARGET avln::policy)
+    target_compile_definitions(examples_tests PRIVATE AVLN_TEST_POLICY_COMMANDS)
+    set_tests_properties(examples PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+  endif()
 endif()

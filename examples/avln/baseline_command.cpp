@@ -3,7 +3,6 @@
 #include <avln/evaluation/results.hpp>
 #include <avln/graph/dataset.hpp>
 #include <avln/planners/baseline_agents.hpp>
-
 #include <cstdio>
 #include <memory>
 
@@ -36,7 +35,8 @@ void add_baseline_command(CLI::App& app) {
   auto options = std::make_shared<BaselineOptions>();
   auto* cmd = app.add_subcommand("baseline", "run a baseline agent (stop, shortest, random) on an R2R file");
   cmd->add_option("--agent", options->agent, "stop | shortest | random")->required();
-  cmd->add_option("--connectivity", options->connectivity, "folder of <scan>_connectivity.json files")->required();
+  cmd->add_option("--connectivity", options->connectivity, "folder of <scan>_connectivity.json files")
+      ->required();
   cmd->add_option("--episodes", options->episodes, "R2R-format file")->required();
   cmd->add_option("--out", options->out, "results file to write (.gz compresses)")->required();
   cmd->add_option("--seed", options->seed, "seed of the random agent");

@@ -7,7 +7,6 @@
 #include <avln/graph/graph_stats.hpp>
 #include <avln/graph/synthetic_world.hpp>
 #include <avln/planners/baseline_agents.hpp>
-
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -25,7 +24,8 @@ struct DemoOptions {
 
 void print_world(const graph::ScanSet& scans) {
   std::vector<graph::GraphStats> per_scan;
-  for (std::size_t i = 0; i < scans.size(); ++i) per_scan.push_back(graph::compute_stats(scans.scan_at(i), scans.paths_at(i)));
+  for (std::size_t i = 0; i < scans.size(); ++i)
+    per_scan.push_back(graph::compute_stats(scans.scan_at(i), scans.paths_at(i)));
   const auto t = graph::combine_stats(per_scan);
   std::printf("world %s: %zu scans, %zu viewpoints, %zu edges, mean degree %.2f, median edge %.2f m\n",
               scans.directory().string().c_str(), scans.size(), t.nodes, t.edges, t.mean_degree(),
@@ -50,7 +50,8 @@ void run_demo(const DemoOptions& o) {
     const auto dataset = graph::Dataset::load(file);
     dataset.validate(scans);
     const evaluation::Evaluator evaluator(scans, dataset.episodes());
-    for (const auto kind : {planners::BaselineKind::stop, planners::BaselineKind::shortest, planners::BaselineKind::random}) {
+    for (const auto kind :
+         {planners::BaselineKind::stop, planners::BaselineKind::shortest, planners::BaselineKind::random}) {
       const auto results = planners::run_baseline(kind, scans, dataset.episodes(), o.seed);
       const std::string name(planners::to_string(kind));
       evaluation::write_results(out / "results" / (name + "_" + split + ".json"), results);
@@ -65,7 +66,8 @@ void run_demo(const DemoOptions& o) {
 
 void add_demo_command(CLI::App& app) {
   auto options = std::make_shared<DemoOptions>();
-  auto* cmd = app.add_subcommand("demo", "main job: baselines and evaluation on the embedded synthetic world");
+  auto* cmd =
+      app.add_subcommand("demo", "main job: baselines and evaluation on the embedded synthetic world");
   cmd->add_option("--out", options->out, "output folder (world, results)");
   cmd->add_option("--world", options->world, "use this world folder (connectivity/, R2R/R2R_*.json) instead");
   cmd->add_option("--seed", options->seed, "seed of the random agent");

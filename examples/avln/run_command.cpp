@@ -2,6 +2,7 @@
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/evaluation/results.hpp>
 #include <avln/graph/dataset.hpp>
+#include <avln/policy/error.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>

@@ -14,7 +14,8 @@ namespace avln::planners {
 class ObservationFeatures final : public ObservationSource {
  public:
   // `observations` must outlive this object.
-  explicit ObservationFeatures(const graph::Observations& observations, int angle_size = graph::kAngleFeatureSize)
+  explicit ObservationFeatures(const graph::Observations& observations,
+                               int angle_size = graph::kAngleFeatureSize)
       : observations_(&observations), angle_size_(angle_size) {}
 
   int feature_size() const override { return static_cast<int>(observations_->dim()) + angle_size_; }
