@@ -4,6 +4,15 @@
 // Usage: avln::policy::FollowerTrainer t(follower, scans, observations, train_episodes, options);
 //        for (int i = 0; i < 100; ++i) auto losses = t.step();
 //        t.save_checkpoint("run/checkpoint.pt");
+//
+// Per iteration (active-vln-reference 5.2, 5.3, 5.9): 'teacher' = one teacher-forced rollout, loss =
+// sum_t CE(logits_t, teacher_t) / B; 'sample' = one sampled rollout, A2C loss
+// sum_t [-log pi(a_t) A_t + 0.5 (R_t - V(h_t))^2 - 0.01 H(pi_t)] / (number of steps), R_t = r_t + 0.9 R_{t+1},
+// A_t = R_t - V(h_t) detached, critic on the LSTM output h_t; 'mix' = ml_weight * IL + A2C on the same
+// batch, one Adam step. Rewards: paper = d_t - d_{t+1} per move, +-3 at STOP within / outside the success
+// distance; envdrop = sign(d_t - d_{t+1}) (0 for an unchanged distance, where EnvDrop raises), +-2.
+// Deviation: an episode cut by the step limit bootstraps its return with 0, not with the critic's
+// value of one extra decoder step. Dropout draws from torch's global generator, seeded by options.seed.
 #pragma once
 
 #include <avln/graph/scan_set.hpp>
