@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   CLI::App app{"avln: vision-language navigation on navigation graphs"};
   app.require_subcommand(1);
   avln::cli::add_graph_command(app);
+  avln::cli::add_routes_command(app);
   avln::cli::add_baseline_command(app);
 #ifdef AVLN_WITH_POLICY
   avln::cli::add_train_command(app);
