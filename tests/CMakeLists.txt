@@ -12,24 +12,32 @@ target_compile_definitions(avln_test_support PUBLIC AVLN_DEFAULT_DATA="${AVLN_DE
 target_link_libraries(avln_test_support PUBLIC avln::graph GTest::gtest rapidcheck_gtest fmt::fmt)
 
 # avln_add_test_suite(<layer> <libs...>): one gtest executable per layer from tests/<layer>/*.cpp.
+# ENVIRONMENT <VAR=value...> after the libraries sets the tests' environment.
 function(avln_add_test_suite layer)
+  cmake_parse_arguments(ARG "" "" "ENVIRONMENT" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp")
   if(NOT sources)
     return()
   endif()
   add_executable(${layer}_tests ${sources})
   target_compile_options(${layer}_tests PRIVATE ${AVLN_WARNINGS} -Wno-conversion)
-  target_link_libraries(${layer}_tests PRIVATE avln_test_support GTest::gtest_main rapidcheck_gtest avln_internal ${ARGN})
+  target_link_libraries(${layer}_tests PRIVATE avln_test_support GTest::gtest_main rapidcheck_gtest avln_internal ${ARG_UNPARSED_ARGUMENTS})
   # One ctest entry per executable: each process loads the real scans once (per-case discovery
   # would start hundreds of processes that each reload them).
   add_test(NAME ${layer} COMMAND ${layer}_tests --gtest_brief=1)
   set_tests_properties(${layer} PROPERTIES LABELS ${layer} TIMEOUT 900)
+  if(ARG_ENVIRONMENT)
+    set_tests_properties(${layer} PROPERTIES ENVIRONMENT "${ARG_ENVIRONMENT}")
+  endif()
 endfunction()
 
 avln_add_test_suite(graph)
 avln_add_test_suite(evaluation avln::evaluation)
 avln_add_test_suite(planners avln::planners avln::evaluation)
 avln_add_test_suite(examples)
+if(TARGET avln::policy)
+  avln_add_test_suite(policy avln::policy avln::evaluation ENVIRONMENT OMP_NUM_THREADS=1)
+endif()
 
 if(AVLN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
@@ -42,4 +50,8 @@ add_test(NAME install.consumer
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)
 if(TARGET examples_tests)
   add_dependencies(examples_tests avln)
+  if(TARGET avln::policy)
+    target_compile_definitions(examples_tests PRIVATE AVLN_TEST_POLICY_COMMANDS)
+    set_tests_properties(examples PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+  endif()
 endif()
