@@ -12,6 +12,9 @@
 #include <memory>
 
 #include "commands.hpp"
+#ifdef AVLN_WITH_POLICY
+#include "follower_jobs.hpp"
+#endif
 
 namespace avln::cli {
 namespace {
@@ -20,6 +23,7 @@ struct DemoOptions {
   std::string out = "out/demo";
   std::string world;
   std::uint64_t seed = 1;
+  long long follower_iterations = 1500;  // 0: baselines only
 };
 
 void print_world(const graph::ScanSet& scans) {
@@ -31,6 +35,35 @@ void print_world(const graph::ScanSet& scans) {
               scans.directory().string().c_str(), scans.size(), t.nodes, t.edges, t.mean_degree(),
               t.edge_length_quantile(0.5));
 }
+
+#ifdef AVLN_WITH_POLICY
+// Trains the EnvDrop follower by imitation on the world's train split for a few minutes on one
+// thread, then adds its rows (best checkpoint by val_seen SR) to the table.
+void train_and_run_follower(const DemoOptions& o, const std::filesystem::path& world,
+                            std::vector<evaluation::ComparisonRow>& rows) {
+  const std::filesystem::path out = o.out;
+  TrainCliOptions train;
+  train.data = world.string();
+  train.train = {(world / "R2R" / "R2R_train.json").string()};
+  train.val = {(world / "R2R" / "R2R_val_seen.json").string()};
+  train.out = (out / "follower").string();
+  train.iters = o.follower_iterations;
+  train.val_every = std::max(1LL, o.follower_iterations / 6);
+  train.feedback = "teacher";
+  train.seed = o.seed;
+  train.overwrite = true;
+  std::printf("training the follower (%lld iterations, imitation; progress below)\n", train.iters);
+  train_follower(train);
+  for (const std::string split : {"val_seen", "val_unseen"}) {
+    RunCliOptions run;
+    run.checkpoint = (out / "follower" / "best.pt").string();
+    run.data = world.string();
+    run.episodes = (world / "R2R" / ("R2R_" + split + ".json")).string();
+    run.out = (out / "results" / ("follower_" + split + ".json")).string();
+    if (const auto summary = run_follower(run)) rows.push_back({"follower", split, *summary});
+  }
+}
+#endif
 
 void run_demo(const DemoOptions& o) {
   const std::filesystem::path out = o.out;
@@ -58,6 +91,9 @@ void run_demo(const DemoOptions& o) {
       rows.push_back({name, split, evaluator.evaluate(results, file.string()).summary});
     }
   }
+#ifdef AVLN_WITH_POLICY
+  if (o.follower_iterations > 0) train_and_run_follower(o, world, rows);
+#endif
   std::fputs(evaluation::comparison_table(rows).c_str(), stdout);
   std::printf("results in %s\n", (out / "results").string().c_str());
 }
@@ -70,7 +106,9 @@ void add_demo_command(CLI::App& app) {
       app.add_subcommand("demo", "main job: baselines and evaluation on the embedded synthetic world");
   cmd->add_option("--out", options->out, "output folder (world, results)");
   cmd->add_option("--world", options->world, "use this world folder (connectivity/, R2R/R2R_*.json) instead");
-  cmd->add_option("--seed", options->seed, "seed of the random agent");
+  cmd->add_option("--seed", options->seed, "seed of the random agent and of the follower's training");
+  cmd->add_option("--follower-iterations", options->follower_iterations,
+                  "imitation iterations of the follower (0: baselines only; needs the libtorch build)");
   cmd->callback([options] { run_demo(*options); });
 }
 

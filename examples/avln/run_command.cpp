@@ -12,19 +12,11 @@
 
 #include "commands.hpp"
 #include "follower_data.hpp"
+#include "follower_jobs.hpp"
 
 namespace avln::cli {
-namespace {
 
-struct RunCliOptions {
-  std::string checkpoint, data, episodes, out;
-  std::size_t batch = 64;
-  int threads = 1;
-  int max_steps = 35;
-  std::string variant = "mp";
-};
-
-void run(const RunCliOptions& o) {
+std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
   policy::Follower::configure_runtime(o.threads);
   const std::filesystem::path data = o.data;
   const auto dataset = graph::Dataset::load(o.episodes);
@@ -56,10 +48,10 @@ void run(const RunCliOptions& o) {
     const auto s = ev.evaluate(results, o.out).summary;
     std::printf("SR %.4f  SPL %.4f  NE %.3f  TL %.3f  OSR %.4f (%s rules, %zu scored)\n", s.success_rate,
                 s.spl, s.nav_error, s.length, s.oracle_success_rate, o.variant.c_str(), s.num_scored);
+    return s;
   }
+  return std::nullopt;
 }
-
-}  // namespace
 
 void add_run_command(CLI::App& app) {
   auto o = std::make_shared<RunCliOptions>();
@@ -74,7 +66,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--max-steps", o->max_steps, "moves per episode");
   cmd->add_option("--variant", o->variant, "evaluation id rules for the summary: mp | envdrop")
       ->check(CLI::IsMember({"mp", "envdrop"}));
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] { run_follower(*o); });
 }
 
 }  // namespace avln::cli

@@ -14,29 +14,10 @@
 
 #include "commands.hpp"
 #include "follower_data.hpp"
+#include "follower_jobs.hpp"
 
 namespace avln::cli {
 namespace {
-
-struct TrainCliOptions {
-  std::string data;
-  std::vector<std::string> train, val;
-  std::string out;
-  long long iters = 2000;
-  int batch = 16;
-  std::uint64_t seed = 1;
-  bool resume = false, overwrite = false;
-  std::string feedback = "mix";
-  double ml_weight = 0.2;
-  std::string reward = "paper";
-  double lr = 1e-3;
-  long long val_every = 200;
-  int threads = 1;
-  int hidden = 256, embedding = 128;
-  std::size_t min_count = 5, object_min_count = 5;
-  int max_steps = 35;
-  std::string variant = "mp";
-};
 
 std::string identity(const TrainCliOptions& o, const policy::FollowerConfig& c,
                      const policy::TrainOptions& t) {
@@ -55,7 +36,9 @@ std::string identity(const TrainCliOptions& o, const policy::FollowerConfig& c,
   return w.take();
 }
 
-void train(const TrainCliOptions& o) {
+}  // namespace
+
+void train_follower(const TrainCliOptions& o) {
   policy::Follower::configure_runtime(o.threads);
   const std::filesystem::path data = o.data;
   std::vector<graph::Dataset> train_sets, val_sets;
@@ -140,8 +123,6 @@ void train(const TrainCliOptions& o) {
               (std::filesystem::path(o.out) / "best.pt").string().c_str());
 }
 
-}  // namespace
-
 void add_train_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("train", "train a learned policy");
   cmd->require_subcommand(1);
@@ -170,7 +151,7 @@ void add_train_command(CLI::App& app) {
   f->add_option("--max-steps", o->max_steps, "moves per episode");
   f->add_option("--variant", o->variant, "evaluation id rules: mp | envdrop")
       ->check(CLI::IsMember({"mp", "envdrop"}));
-  f->callback([o] { train(*o); });
+  f->callback([o] { train_follower(*o); });
 }
 
 }  // namespace avln::cli

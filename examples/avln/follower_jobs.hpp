@@ -1,0 +1,46 @@
+// The follower jobs behind `avln train follower` and `avln run`, shared with `avln demo`.
+// Usage: avln::cli::train_follower(options);  auto summary = avln::cli::run_follower(run_options);
+#pragma once
+
+#include <avln/evaluation/evaluator.hpp>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace avln::cli {
+
+struct TrainCliOptions {
+  std::string data;
+  std::vector<std::string> train, val;
+  std::string out;
+  long long iters = 2000;
+  int batch = 16;
+  std::uint64_t seed = 1;
+  bool resume = false, overwrite = false;
+  std::string feedback = "mix";
+  double ml_weight = 0.2;
+  std::string reward = "paper";
+  double lr = 1e-3;
+  long long val_every = 200;
+  int threads = 1;
+  int hidden = 256, embedding = 128;
+  std::size_t min_count = 5, object_min_count = 5;
+  int max_steps = 35;
+  std::string variant = "mp";
+};
+
+struct RunCliOptions {
+  std::string checkpoint, data, episodes, out;
+  std::size_t batch = 64;
+  int threads = 1;
+  int max_steps = 35;
+  std::string variant = "mp";
+};
+
+// Trains into o.out, printing progress; throws avln::Error on bad input.
+void train_follower(const TrainCliOptions& o);
+// Runs a checkpoint on o.episodes, writes o.out; the summary when every episode has a goal.
+std::optional<evaluation::Summary> run_follower(const RunCliOptions& o);
+
+}  // namespace avln::cli
