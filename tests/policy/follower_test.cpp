@@ -163,6 +163,7 @@ TEST(Follower, TokenOutsideTheVocabularyIsAnError) {
 }
 
 TEST(Follower, BadConfigIsAnError) {
+  AVLN_REQUIRE_DATA();
   auto c = test::small_config(100);
   c.hidden = 33;
   EXPECT_THROW(Follower(c, {}, 1), Error);
