@@ -11,6 +11,8 @@
 
 #include "test_data.hpp"
 
+using avln::test::error_of;
+
 namespace {
 
 using avln::graph::build_feature_cache;
@@ -46,19 +48,10 @@ std::filesystem::path write_tsv(const std::string& name, const std::string& text
   return avln::test::write_file(avln::test::temp_dir("features-" + name) / "features.tsv", text);
 }
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const avln::graph::Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 std::string tsv_error(const std::string& name, const std::string& text, std::size_t dim = 4) {
   const auto tsv = write_tsv(name, text);
-  return error_of([&] { build_feature_cache(tsv, tsv.parent_path() / "features.avlnfeat", dim); });
+  return error_of<avln::graph::Error>(
+      [&] { build_feature_cache(tsv, tsv.parent_path() / "features.avlnfeat", dim); });
 }
 
 #define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
@@ -167,10 +160,10 @@ TEST(FeatureCache, UnknownViewpointWhenRead) {
   const auto tsv = write_tsv("unknown", tsv_text(2));
   build_feature_cache(tsv, tsv.parent_path() / "c.avlnfeat", 2);
   const FeatureCache cache = FeatureCache::open(tsv.parent_path() / "c.avlnfeat");
-  EXPECT_CONTAINS(error_of([&] { cache.views("scanA", "nope"); }),
+  EXPECT_CONTAINS(error_of<avln::graph::Error>([&] { cache.views("scanA", "nope"); }),
                   "c.avlnfeat: scan scanA viewpoint nope: no features in the cache");
   std::vector<float> small(5);
-  EXPECT_CONTAINS(error_of([&] { cache.copy_views("scanA", "v0", small); }),
+  EXPECT_CONTAINS(error_of<avln::graph::Error>([&] { cache.copy_views("scanA", "v0", small); }),
                   "output buffer has 5 floats, expected 72");
 }
 
@@ -234,9 +227,9 @@ TEST(FeatureTsvErrors, BeyondFloat16Range) {
   std::vector<float> values = make_features(2, 1);
   values[3] = 70000.0f;
   const auto tsv = write_tsv("range", format_feature_row("scanA", "v0", values));
-  EXPECT_CONTAINS(
-      error_of([&] { build_feature_cache(tsv, tsv.parent_path() / "c", 2, FeatureType::float16); }),
-      "line 1 viewpoint v0: feature 1 of view 1 is 70000, beyond the float16 range");
+  EXPECT_CONTAINS(error_of<avln::graph::Error>(
+                      [&] { build_feature_cache(tsv, tsv.parent_path() / "c", 2, FeatureType::float16); }),
+                  "line 1 viewpoint v0: feature 1 of view 1 is 70000, beyond the float16 range");
   EXPECT_FALSE(std::filesystem::exists(tsv.parent_path() / "c"));
 }
 
@@ -256,7 +249,7 @@ void patch(const std::filesystem::path& path, std::size_t offset, const void* by
 }
 
 std::string open_error(const std::filesystem::path& path) {
-  return error_of([&] { FeatureCache::open(path); });
+  return error_of<avln::graph::Error>([&] { FeatureCache::open(path); });
 }
 
 TEST(FeatureCacheErrors, DifferentVersion) {

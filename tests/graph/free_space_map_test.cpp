@@ -17,6 +17,8 @@
 
 #include "test_data.hpp"
 
+using avln::test::error_of;
+
 namespace avln::graph {
 namespace {
 
@@ -50,16 +52,6 @@ const RealScan& real_scan(const std::string& name) {
     entry = std::make_unique<RealScan>(
         Scan::load(test::data_dir() / "connectivity" / (name + "_connectivity.json")));
   return *entry;
-}
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 const std::vector<std::string> kRealScans = {"17DRP5sb8fy", "2t7WUuJeko7", "8194nk5LbLH"};
@@ -195,10 +187,10 @@ TEST(FreeSpaceMap, ResolutionIsConfigurable) {
 TEST(FreeSpaceMapBadInput, NanCoordinates) {
   const auto map = FreeSpaceMap::build(line_scan());
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const std::string message = error_of([&] { map.is_free({nan, 0, 1}); });
+  const std::string message = error_of<avln::graph::Error>([&] { map.is_free({nan, 0, 1}); });
   EXPECT_NE(message.find("line: point (nan, 0, 1): coordinates must be finite"), std::string::npos)
       << message;
-  EXPECT_NE(error_of([&] {
+  EXPECT_NE(error_of<avln::graph::Error>([&] {
               map.segment_free({0, 0, 1}, {0, std::numeric_limits<double>::infinity(), 1});
             }).find("line: point (0, inf, 1)"),
             std::string::npos);
@@ -207,65 +199,75 @@ TEST(FreeSpaceMapBadInput, NanCoordinates) {
 TEST(FreeSpaceMapBadInput, RadiusBelowResolution) {
   FreeSpaceOptions options;
   options.radius = 0.05;
-  EXPECT_NE(error_of([&] { FreeSpaceMap::build(line_scan(), options); }).find("line: radius: 0.05 must be"),
+  EXPECT_NE(error_of<avln::graph::Error>([&] {
+              FreeSpaceMap::build(line_scan(), options);
+            }).find("line: radius: 0.05 must be"),
             std::string::npos);
 }
 
 TEST(FreeSpaceMapBadInput, ExtraRayToUnknownViewpoint) {
   FreeSpaceOptions options;
   options.extra_rays = {{0, 7}};
-  const std::string message = error_of([&] { FreeSpaceMap::build(line_scan(), options); });
+  const std::string message =
+      error_of<avln::graph::Error>([&] { FreeSpaceMap::build(line_scan(), options); });
   EXPECT_NE(message.find("line: extra ray 0 -> 7: viewpoint index 7 out of range"), std::string::npos)
       << message;
 }
 
 TEST(FreeSpaceMapBadInput, BoxFileNotJson) {
   const auto file = test::write_file(test::temp_dir("boxes_not_json") / "b.json", "{\"boxes\": [");
-  const std::string message = error_of([&] { load_boxes(file); });
+  const std::string message = error_of<avln::graph::Error>([&] { load_boxes(file); });
   EXPECT_NE(message.find(file.string() + ": not valid JSON"), std::string::npos) << message;
 }
 
 TEST(FreeSpaceMapBadInput, BoxFileWithoutBoxes) {
   const auto file = test::write_file(test::temp_dir("boxes_missing") / "b.json", R"({"walls": []})");
-  EXPECT_EQ(error_of([&] { load_boxes(file); }), file.string() + ": top level: missing field 'boxes'");
+  EXPECT_EQ(error_of<avln::graph::Error>([&] { load_boxes(file); }),
+            file.string() + ": top level: missing field 'boxes'");
 }
 
 TEST(FreeSpaceMapBadInput, BoxCornerWithTwoNumbers) {
   const auto file =
       test::write_file(test::temp_dir("boxes_two") / "b.json",
                        R"({"boxes": [{"min": [0,0,0], "max": [1,1,1]}, {"min": [0,0], "max": [1,1,1]}]})");
-  EXPECT_EQ(error_of([&] { load_boxes(file); }), file.string() + ": boxes[1].min: has 2 numbers, expected 3");
+  EXPECT_EQ(error_of<avln::graph::Error>([&] { load_boxes(file); }),
+            file.string() + ": boxes[1].min: has 2 numbers, expected 3");
 }
 
 TEST(FreeSpaceMapBadInput, BoxCornerNotANumber) {
   const auto file = test::write_file(test::temp_dir("boxes_string") / "b.json",
                                      R"({"boxes": [{"min": [0,0,0], "max": [1,"x",1]}]})");
-  EXPECT_EQ(error_of([&] { load_boxes(file); }), file.string() + ": boxes[0].max[1]: expected a number");
+  EXPECT_EQ(error_of<avln::graph::Error>([&] { load_boxes(file); }),
+            file.string() + ": boxes[0].max[1]: expected a number");
 }
 
 TEST(FreeSpaceMapBadInput, BoxWithoutMax) {
   const auto file =
       test::write_file(test::temp_dir("boxes_nomax") / "b.json", R"({"boxes": [{"min": [0,0,0]}]})");
-  EXPECT_EQ(error_of([&] { load_boxes(file); }), file.string() + ": boxes[0]: missing field 'max'");
+  EXPECT_EQ(error_of<avln::graph::Error>([&] { load_boxes(file); }),
+            file.string() + ": boxes[0]: missing field 'max'");
 }
 
 TEST(FreeSpaceMapBadInput, BoxMinAboveMax) {
   const auto file = test::write_file(test::temp_dir("boxes_inverted") / "b.json",
                                      R"({"boxes": [{"min": [0,2,0], "max": [1,1,1]}]})");
-  EXPECT_EQ(error_of([&] { load_boxes(file); }),
+  EXPECT_EQ(error_of<avln::graph::Error>([&] { load_boxes(file); }),
             file.string() + ": boxes[0]: min[1] = 2 is above max[1] = 1");
 }
 
 TEST(FreeSpaceMapBadInput, BoxTooLarge) {
   FreeSpaceOptions options;
   options.occupied = {Box{Eigen::Vector3d(-1000, -1000, -10), Eigen::Vector3d(1000, 1000, 10)}};
-  const std::string message = error_of([&] { FreeSpaceMap::build(line_scan(), options); });
-  EXPECT_NE(message.find("line: occupied box #0: covers 8.04e+10 voxels, more than 1e+08"), std::string::npos) << message;
+  const std::string message =
+      error_of<avln::graph::Error>([&] { FreeSpaceMap::build(line_scan(), options); });
+  EXPECT_NE(message.find("line: occupied box #0: covers 8.04e+10 voxels, more than 1e+08"), std::string::npos)
+      << message;
 }
 
 TEST(FreeSpaceMapBadInput, LoadNotAnOctreeFile) {
   const auto file = test::write_file(test::temp_dir("ot_bad") / "map.ot", "hello\n");
-  EXPECT_EQ(error_of([&] { FreeSpaceMap::load(file); }), file.string() + ": header: not an OctoMap .ot file");
+  EXPECT_EQ(error_of<avln::graph::Error>([&] { FreeSpaceMap::load(file); }),
+            file.string() + ": header: not an OctoMap .ot file");
 }
 
 TEST(FreeSpaceMapBadInput, LoadTruncatedOctree) {
@@ -274,7 +276,7 @@ TEST(FreeSpaceMapBadInput, LoadTruncatedOctree) {
   std::ifstream in(dir / "full.ot", std::ios::binary);
   std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const auto file = test::write_file(dir / "cut.ot", content.substr(0, content.size() / 2));
-  const std::string message = error_of([&] { FreeSpaceMap::load(file); });
+  const std::string message = error_of<avln::graph::Error>([&] { FreeSpaceMap::load(file); });
   EXPECT_NE(message.find(file.string() + ": octree: unreadable OctoMap data"), std::string::npos) << message;
 }
 
@@ -284,7 +286,7 @@ TEST(FreeSpaceMapBadInput, VisiblePairsFromAnotherScan) {
       test::write_file(dir / "one_connectivity.json",
                        R"([{"image_id":"z","pose":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],"included":true,
                                           "unobstructed":[false],"visible":[false]}])");
-  const std::string message = error_of([&] { load_visible_pairs(file, line_scan()); });
+  const std::string message = error_of<avln::graph::Error>([&] { load_visible_pairs(file, line_scan()); });
   EXPECT_EQ(message, file.string() + ": top level: has 1 viewpoints, scan line has 3");
 }
 

@@ -11,6 +11,8 @@
 #include "random_scan.hpp"
 #include "test_data.hpp"
 
+using avln::test::error_of;
+
 namespace {
 
 using avln::graph::kNoVertex;
@@ -161,41 +163,31 @@ TEST(Movers, RealScansProperties) {
           << scans.scan_at(i).name();
 }
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const avln::planners::Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 TEST(MoversErrors, NeededViewpointNotReachableIsNamed) {
   const Scan scan = appendix_b_scan();
   const Walk obs{A, B, F};  // F is no neighbour of anything observed
   EXPECT_EQ(
-      error_of([&] { (void)avln::planners::lazy_walk(scan, obs, F); }),
+      error_of<avln::planners::Error>([&] { (void)avln::planners::lazy_walk(scan, obs, F); }),
       "appendixB: viewpoint F: needed viewpoint (observation 2) is not reachable in the memory graph from B");
 }
 
 TEST(MoversErrors, StopNeverObserved) {
   const Scan scan = appendix_b_scan();
   const Walk obs{A, C};
-  EXPECT_EQ(error_of([&] { (void)avln::planners::lazy_walk(scan, obs, D); }),
+  EXPECT_EQ(error_of<avln::planners::Error>([&] { (void)avln::planners::lazy_walk(scan, obs, D); }),
             "appendixB: viewpoint D: stop viewpoint was never observed");
 }
 
 TEST(MoversErrors, PlanMoveBetweenNonNeighbours) {
   const Scan scan = appendix_b_scan();
   const ExplorationPlan plan{A, {NavigationStep{{{B, C}}, C}}};
-  EXPECT_EQ(error_of([&] { (void)avln::planners::go_back_walk(scan, plan); }),
+  EXPECT_EQ(error_of<avln::planners::Error>([&] { (void)avln::planners::go_back_walk(scan, plan); }),
             "appendixB: step 0 exploration 0 entry 1: viewpoint C is not a neighbour of B");
 }
 
 TEST(MoversErrors, EmptyObservations) {
   const Scan scan = appendix_b_scan();
-  EXPECT_EQ(error_of([&] { (void)avln::planners::lazy_walk(scan, {}, A); }),
+  EXPECT_EQ(error_of<avln::planners::Error>([&] { (void)avln::planners::lazy_walk(scan, {}, A); }),
             "appendixB: observations: empty: the start viewpoint is needed");
 }
 
@@ -204,8 +196,9 @@ TEST(MoversErrors, ReleasedRewriteUnreachable) {
   MemoryGraph memory(scan);
   memory.observe(A);
   const Walk raw{A, B, A, C, C, D, C, F};
-  EXPECT_EQ(error_of([&] { (void)avln::planners::released_lazy_rewrite(raw, memory); }),
-            "appendixB: viewpoint D: not reachable in the memory graph from C");
+  EXPECT_EQ(
+      error_of<avln::planners::Error>([&] { (void)avln::planners::released_lazy_rewrite(raw, memory); }),
+      "appendixB: viewpoint D: not reachable in the memory graph from C");
 }
 
 }  // namespace

@@ -18,6 +18,8 @@
 
 #include "test_data.hpp"
 
+using avln::test::error_of;
+
 namespace avln::planners {
 namespace {
 
@@ -43,16 +45,6 @@ const RealScan& real_scan(const std::string& name) {
     entry = std::make_unique<RealScan>(
         graph::Scan::load(test::data_dir() / "connectivity" / (name + "_connectivity.json")));
   return *entry;
-}
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const avln::Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 // The two nodes of a scan farthest apart along the graph.

@@ -12,6 +12,8 @@
 #include "random_scan.hpp"
 #include "test_data.hpp"
 
+using avln::test::error_of;
+
 namespace {
 
 using avln::graph::ScanSet;
@@ -278,16 +280,6 @@ TEST(RouteSampler, StatsHistogramAndQuartiles) {
   EXPECT_DOUBLE_EQ(s.quartiles[0], 1.75);
   EXPECT_DOUBLE_EQ(s.quartiles[1], 2.5);
   EXPECT_DOUBLE_EQ(s.quartiles[2], 3.25);
-}
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const avln::Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 TEST(RouteSamplerErrors, EmptyScanList) {

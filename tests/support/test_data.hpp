@@ -2,6 +2,7 @@
 // Usage: const auto& scans = avln::test::real_scans();  // skips the test when the data is absent
 #pragma once
 
+#include <avln/graph/error.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <filesystem>
 #include <string>
@@ -16,6 +17,17 @@ const graph::ScanSet& real_scans();
 std::filesystem::path temp_dir(const std::string& name);
 // Writes text to a file (creating folders) and returns its path.
 std::filesystem::path write_file(const std::filesystem::path& path, const std::string& text);
+
+// The one-line message of the E that f() throws, or "no error" (another exception type escapes).
+template <class E = avln::Error, class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "no error";
+}
 
 }  // namespace avln::test
 
