@@ -10,9 +10,11 @@
 //        avln::enum_choices<Color>();          // "red, blue"
 #pragma once
 
+#include <array>  // for the specialisations' tables
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>  // std::pair, for the tables
 
 namespace avln {
 
