@@ -5,7 +5,7 @@ find_package(simdjson REQUIRED)
 find_package(fmt REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
-# OctoMap: unnamespaced imported targets `octomap` and `octomath` (linked privately by avln::graph).
+# OctoMap: unnamespaced imported targets `octomap` and `octomath` (linked privately by avln::continuous).
 find_package(octomap REQUIRED)
 # OMPL ships no imported target, only variables: wrap them (see cmake/AvlnOmpl.cmake).
 find_package(ompl REQUIRED)

@@ -1,7 +1,7 @@
 // What an agent's memory graph holds as it walks a val_seen reference path: visited viewpoints, ghosts
 // (seen as neighbours only), edges, and the hop-count vs metric shortest paths back to the start.
 // Usage: memory_graph_demo [DATA_DIR]   (default AVLN_DATA, else ../shared/data)
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/memory_graph.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <cstdio>
@@ -53,14 +53,14 @@ int main(int argc, char** argv) {
       if (memory.ghost(v) && scan.adjacent(v, start)) ghost = v;
     print_path("hop count, through ghosts:", memory, memory.shortest_path(here, start));
     print_path("metres, through ghosts:", memory,
-               memory.shortest_path(here, start, {avln::graph::MemoryWeight::kMetres, true}));
+               memory.shortest_path(here, start, {avln::graph::MemoryWeight::metres, true}));
     print_path("metres, visited viewpoints only:", memory,
-               memory.shortest_path(here, start, {avln::graph::MemoryWeight::kMetres, false}));
+               memory.shortest_path(here, start, {avln::graph::MemoryWeight::metres, false}));
     std::printf("scan's true distance: %.2f m\nto the ghost %s beside the start:\n",
                 scans.paths(scan.name()).distance(here, start), short_id(scan, ghost).c_str());
     print_path("hop count, through ghosts:", memory, memory.shortest_path(here, ghost));
     print_path("metres, visited viewpoints only:", memory,
-               memory.shortest_path(here, ghost, {avln::graph::MemoryWeight::kMetres, false}));
+               memory.shortest_path(here, ghost, {avln::graph::MemoryWeight::metres, false}));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "memory_graph_demo: error: %s\n", e.what());
     return 1;

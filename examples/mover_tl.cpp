@@ -4,10 +4,10 @@
 // stops at the goal without exploring there. Prints the mean TL per mover and go-back / lazy.
 // Usage: mover_tl [--data DIR] [--seed N] [--rate R]   (R: fraction of steps that explore, default 1)
 #include <algorithm>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
+#include <avln/graph/seeded_random.hpp>
 #include <avln/planners/movers.hpp>
-#include <avln/planners/seeded_random.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -27,11 +27,11 @@ planners::ExplorationPlan scripted_plan(const avln::graph::Scan& scan, const avl
   for (std::size_t t = 0; t + 1 < reference.size(); ++t) {
     planners::NavigationStep step;
     step.next = reference[t + 1];
-    const bool explore = static_cast<double>(planners::uniform_below(rng, 1000000)) < rate * 1e6;
+    const bool explore = static_cast<double>(avln::graph::uniform_below(rng, 1000000)) < rate * 1e6;
     for (VertexId c : scan.neighbors(reference[t])) {
       if (!explore || c == step.next) continue;
       planners::Walk e{c};
-      const int hops = planners::uniform_int(rng, 1, 4);
+      const int hops = avln::graph::uniform_int(rng, 1, 4);
       for (int h = 1; h < hops && e.back() != goal; ++h) e.push_back(sp.next_hop(e.back(), goal));
       step.explorations.push_back(e);
     }
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
           reference,
           planners::go_back_walk(scan, plan),
           planners::lazy_walk(scan, obs, plan.stop()),
-          planners::lazy_walk(scan, obs, plan.stop(), {{avln::graph::MemoryWeight::kHops, true}}),
+          planners::lazy_walk(scan, obs, plan.stop(), {{avln::graph::MemoryWeight::hops, true}}),
           planners::released_lazy_rewrite(raw, memory),
           planners::first_visit_walk(raw)};
       for (int m = 0; m < 6; ++m) total[m] += planners::walk_length(sp, walks[m]);

@@ -4,11 +4,11 @@
 #include <fmt/format.h>
 #include <ompl/util/Console.h>
 
+#include <avln/continuous/free_space_map.hpp>
+#include <avln/continuous/ompl_bridge.hpp>
 #include <avln/graph/error.hpp>
-#include <avln/graph/free_space_map.hpp>
 #include <avln/graph/scan.hpp>
 #include <avln/graph/shortest_paths.hpp>
-#include <avln/planners/ompl_bridge.hpp>
 #include <chrono>
 #include <cstdio>
 

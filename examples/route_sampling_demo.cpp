@@ -1,7 +1,7 @@
 // R2R-protocol route sampling on one real scan: how many start/goal pairs pass the filters, a few
 // sampled routes, and their statistics next to the scan's R2R train routes.
 // Usage: route_sampling_demo [DATA_DIR] [SCAN]   (defaults: AVLN_DATA or ../shared/data, 17DRP5sb8fy)
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/route_sampler.hpp>
 #include <cstdio>

@@ -1,1 +1,3 @@
-avln_add_library(planners DEPENDS avln::graph ompl::ompl PRIVATE_DEPENDS avln_internal)
+avln_add_library(planners DEPENDS avln::graph PRIVATE_DEPENDS avln_internal)
+# avln::continuous: the OctoMap free-space map and the OMPL bridge (the only users of OctoMap / OMPL).
+add_subdirectory(continuous)

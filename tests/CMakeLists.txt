@@ -31,19 +31,22 @@ function(avln_add_test_suite layer)
   endif()
 endfunction()
 
-avln_add_test_suite(graph)
+avln_add_test_suite(graph avln::synthetic)
+# The float16 conversion is private to avln::graph (graph/src/features/float16.hpp).
+target_include_directories(graph_tests PRIVATE ${PROJECT_SOURCE_DIR}/graph/src)
 avln_add_test_suite(evaluation avln::evaluation)
-avln_add_test_suite(planners avln::planners avln::evaluation)
-avln_add_test_suite(examples)
+avln_add_test_suite(planners avln::planners avln::evaluation avln::synthetic)
+avln_add_test_suite(continuous avln::continuous)
+avln_add_test_suite(examples avln::synthetic)
 if(TARGET avln::policy)
-  avln_add_test_suite(policy avln::policy avln::evaluation ENVIRONMENT OMP_NUM_THREADS=1)
+  avln_add_test_suite(policy avln::policy avln::evaluation avln::synthetic ENVIRONMENT OMP_NUM_THREADS=1)
 endif()
 
 if(AVLN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# A separate project built against the install tree (find_package(avln), avln::graph).
+# A separate project built against the install tree (find_package(avln) and every avln target).
 add_test(NAME install.consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)

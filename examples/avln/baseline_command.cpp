@@ -1,7 +1,7 @@
 // `avln baseline`: runs the stop, shortest-path or random agent over an R2R-format file and writes an
 // official-format results file.
 #include <avln/evaluation/results.hpp>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/planners/baseline_agents.hpp>
 #include <cstdio>
 #include <memory>

@@ -3,10 +3,10 @@
 // the validation splits and prints their official metrics side by side.
 #include <avln/evaluation/comparison_table.hpp>
 #include <avln/evaluation/results.hpp>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/graph_stats.hpp>
-#include <avln/graph/synthetic_world.hpp>
 #include <avln/planners/baseline_agents.hpp>
+#include <avln/synthetic/synthetic_world.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <memory>

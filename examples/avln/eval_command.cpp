@@ -4,7 +4,7 @@
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/evaluation/report.hpp>
 #include <avln/evaluation/results.hpp>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <cstdio>
 #include <memory>

@@ -5,7 +5,7 @@
 //        auto again = avln::cli::FollowerObservations::from_spec(data / "BBox", scans, obs.spec, file);
 #pragma once
 
-#include <avln/graph/object_observations.hpp>
+#include <avln/graph/features/object_observations.hpp>
 #include <avln/planners/observation_features.hpp>
 #include <filesystem>
 #include <memory>

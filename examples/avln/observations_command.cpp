@@ -2,8 +2,8 @@
 // object annotations of a BBox folder.
 #include <fmt/format.h>
 
-#include <avln/graph/feature_cache.hpp>
-#include <avln/graph/object_observations.hpp>
+#include <avln/graph/features/feature_cache.hpp>
+#include <avln/graph/features/object_observations.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <chrono>
 #include <filesystem>

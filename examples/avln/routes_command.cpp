@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/error.hpp>

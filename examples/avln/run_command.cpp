@@ -1,7 +1,7 @@
 // `avln run`: a trained follower (checkpoint) on R2R-format episodes, writing official results.
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/evaluation/results.hpp>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/trainer.hpp>

@@ -2,9 +2,9 @@
 // --stats (or --stats-of DIR for any data folder, e.g. the real one) prints its statistics table.
 #include <fmt/format.h>
 
+#include <avln/graph/data/world_stats.hpp>
 #include <avln/graph/error.hpp>
-#include <avln/graph/synthetic_world.hpp>
-#include <avln/graph/world_stats.hpp>
+#include <avln/synthetic/synthetic_world.hpp>
 #include <memory>
 
 #include "commands.hpp"

@@ -2,8 +2,8 @@
 // observations, validating with the official evaluator; a run folder holds the checkpoints and log.
 #include <avln/detail/json.hpp>
 #include <avln/evaluation/evaluator.hpp>
-#include <avln/graph/dataset.hpp>
-#include <avln/graph/tokenizer.hpp>
+#include <avln/graph/data/dataset.hpp>
+#include <avln/graph/data/tokenizer.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>

@@ -1,9 +1,21 @@
-# A separate project that uses an installed avln: find_package(avln) and link avln::graph.
+# A separate project that uses an installed avln: find_package(avln) and link its targets.
 # Usage: cmake -S examples/consumer -B build-consumer -DCMAKE_PREFIX_PATH=<avln install prefix>
+#        [-DAVLN_CONSUMER_CONTINUOUS=OFF: without avln::continuous, so without OMPL / OctoMap]
 cmake_minimum_required(VERSION 3.25)
 project(avln_consumer LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-find_package(avln 0.1 REQUIRED)
+option(AVLN_CONSUMER_CONTINUOUS "Also build the avln::continuous consumer" ON)
+if(AVLN_CONSUMER_CONTINUOUS)
+  find_package(avln 0.1 REQUIRED COMPONENTS graph synthetic planners continuous)
+else()
+  find_package(avln 0.1 REQUIRED COMPONENTS graph synthetic planners)
+endif()
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE avln::graph)
+add_executable(consumer_planners planners_main.cpp)
+target_link_libraries(consumer_planners PRIVATE avln::planners avln::synthetic)
+if(AVLN_CONSUMER_CONTINUOUS)
+  add_executable(consumer_continuous continuous_main.cpp)
+  target_link_libraries(consumer_continuous PRIVATE avln::continuous)
+endif()

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <avln/graph/error.hpp>
 #include <avln/graph/graph_stats.hpp>
+#include <avln/graph/quantile.hpp>
 #include <boost/graph/connected_components.hpp>
 #include <cmath>
 
@@ -14,12 +15,7 @@ double GraphStats::mean_degree() const {
 
 double GraphStats::edge_length_quantile(double q) const {
   if (!(q >= 0.0 && q <= 1.0)) throw Error(name, fmt::format("quantile {}", q), "outside [0, 1]");
-  if (edge_lengths.empty()) return 0.0;
-  const double pos = q * static_cast<double>(edge_lengths.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, edge_lengths.size() - 1);
-  const double frac = pos - static_cast<double>(lo);
-  return edge_lengths[lo] + (edge_lengths[hi] - edge_lengths[lo]) * frac;
+  return linear_quantile(edge_lengths, q);
 }
 
 GraphStats compute_stats(const Scan& scan, const ShortestPaths& paths) {

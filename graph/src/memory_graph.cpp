@@ -124,7 +124,7 @@ std::optional<std::vector<VertexId>> MemoryGraph::find_path(VertexId from, Verte
       const Edge& e = edges_[adj_edge[k]];
       const VertexId u = e.a == top.vertex ? e.b : e.a;
       if (settled[u]) continue;
-      const double cost = options.weight == Weight::kHops ? 1.0 : e.length;
+      const double cost = options.weight == Weight::hops ? 1.0 : e.length;
       const double candidate = top.dist + cost;
       if (candidate < seen[u]) {
         seen[u] = candidate;

@@ -36,6 +36,8 @@ std::vector<std::string> list_scans(const std::filesystem::path& dir) {
 
 ScanSet ScanSet::load(const std::filesystem::path& dir, const std::vector<std::string>& names,
                       unsigned threads) {
+  // Checked first: with `names` given, a missing folder would otherwise surface as its first file.
+  if (!std::filesystem::is_directory(dir)) throw Error(dir.string(), "", "not a directory");
   std::vector<std::string> chosen = names.empty() ? list_scans(dir) : names;
   if (chosen.empty()) throw Error(dir.string(), "", "no scans to load");
   std::unordered_set<std::string> seen;

@@ -1,8 +1,8 @@
 #include <fmt/format.h>
 
+#include <avln/graph/seeded_random.hpp>
 #include <avln/planners/baseline_agents.hpp>
 #include <avln/planners/error.hpp>
-#include <avln/planners/seeded_random.hpp>
 #include <avln/planners/teacher.hpp>
 
 namespace avln::planners {
@@ -60,7 +60,7 @@ graph::Trajectory run_shortest_agent(const graph::DiscreteMotion& sim, const gra
 graph::Trajectory RandomAgent::run(const graph::DiscreteMotion& sim, graph::VertexId start, double heading) {
   graph::SimState state = sim.new_episode(start, heading, 0.0);
   graph::Trajectory trajectory{entry(sim, state)};
-  int counter = uniform_int(rng_, -11, 0);
+  int counter = graph::uniform_int(rng_, -11, 0);
   for (int t = 0; t < kMaxPrimitives && counter < kMaxMoves; ++t) {
     if (counter < 0) {
       state = sim.make_action(state, 0, 1, 0);

@@ -137,7 +137,7 @@ Walk lazy_walk(const graph::Scan& scan, std::span<const VertexId> observations, 
 
 Walk released_lazy_rewrite(std::span<const VertexId> raw, const graph::MemoryGraph& memory) {
   if (raw.empty()) return {};
-  const graph::MemoryPathOptions hops{graph::MemoryWeight::kHops, true};
+  const graph::MemoryPathOptions hops{graph::MemoryWeight::hops, true};
   Walk out{raw.front()};
   std::unordered_set<VertexId> seen{raw.front()};
   for (VertexId p : raw) {

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <avln/graph/quantile.hpp>
 #include <avln/planners/error.hpp>
 #include <avln/planners/route_distribution.hpp>
 #include <cmath>
@@ -18,14 +19,6 @@ void append_routes(std::span<const graph::PathRecord> routes, const std::string&
       throw Error(source, item, "no finite 'distance': cannot match route lengths");
     out.push_back({r.path.size() - 1, *r.distance});
   }
-}
-
-// Quantile p of sorted values, linear interpolation (numpy.percentile).
-double quantile(const std::vector<double>& sorted, double p) {
-  const double pos = p * static_cast<double>(sorted.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
 }
 
 }  // namespace
@@ -53,7 +46,8 @@ void RouteDistribution::build(const std::vector<std::pair<std::size_t, double>>&
   for (const auto& [edges, length] : routes) lengths.push_back(length);
   std::sort(lengths.begin(), lengths.end());
   for (std::size_t k = 1; k < kLengthBins; ++k)
-    bin_edges_.push_back(quantile(lengths, static_cast<double>(k) / static_cast<double>(kLengthBins)));
+    bin_edges_.push_back(
+        graph::linear_quantile(lengths, static_cast<double>(k) / static_cast<double>(kLengthBins)));
   const double unit = 1.0 / static_cast<double>(routes.size());
   for (const auto& [edges, length] : routes) {
     auto& row = shares_[edges];

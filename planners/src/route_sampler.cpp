@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <avln/detail/json.hpp>
+#include <avln/graph/quantile.hpp>
+#include <avln/graph/seeded_random.hpp>
 #include <avln/planners/error.hpp>
 #include <avln/planners/route_distribution.hpp>
 #include <avln/planners/route_sampler.hpp>
-#include <avln/planners/seeded_random.hpp>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -53,12 +54,12 @@ ScanCandidates scan_candidates(const graph::Scan& scan, const graph::ShortestPat
     depth[s] = 0;
     const double* dist = sp.distances_from(s);
     for (VertexId g = 0; g < n; ++g) {
-      if (g == s || !std::isfinite(dist[g]) || dist[g] < bounds.min_length) continue;
+      if (g == s || !bounds.accepts_length(dist[g])) continue;
       // Edge count of path(s, g): depth in the shortest-path tree rooted at s.
       for (VertexId v = g; depth[v] == kUnset; v = sp.predecessor(s, v)) chain.push_back(v);
       for (auto it = chain.rbegin(); it != chain.rend(); ++it) depth[*it] = depth[sp.predecessor(s, *it)] + 1;
       chain.clear();
-      if (depth[g] < bounds.min_edges || depth[g] > bounds.max_edges) continue;
+      if (!bounds.accepts_edges(depth[g])) continue;
       ++out.valid;
       const std::uint64_t key = std::uint64_t{s} * n + g;
       if (excluded.contains(key)) continue;
@@ -125,7 +126,7 @@ double uniform_unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 
 template <class Emit>
 void uniform_sample(std::vector<std::uint64_t>& pairs, std::size_t quota, std::mt19937_64& rng, Emit&& emit) {
   for (std::size_t j = 0; j < quota; ++j) {
-    std::swap(pairs[j], pairs[j + uniform_below(rng, pairs.size() - j)]);
+    std::swap(pairs[j], pairs[j + graph::uniform_below(rng, pairs.size() - j)]);
     emit(pairs[j]);
   }
 }
@@ -164,7 +165,7 @@ void matched_sample(const ScanCandidates& c, std::size_t quota, const RouteDistr
         acc += mass[j];
       }
     auto& b = bucket[k];
-    std::swap(b[taken[k]], b[taken[k] + uniform_below(rng, b.size() - taken[k])]);
+    std::swap(b[taken[k]], b[taken[k] + graph::uniform_below(rng, b.size() - taken[k])]);
     emit(b[taken[k]++]);
   }
 }
@@ -196,12 +197,7 @@ RouteSample sample_routes(const graph::ScanSet& scans, std::span<const std::stri
                           const RouteSamplerOptions& options) {
   if (scan_names.empty()) throw Error("route sampler", "scan list", "empty: name at least one scan");
   const RouteBounds& b = options.bounds;
-  if (b.min_edges < 1 || b.min_edges > b.max_edges)
-    throw Error("route sampler", "bounds",
-                fmt::format("need 1 <= min_edges <= max_edges, got {}..{}", b.min_edges, b.max_edges));
-  if (!std::isfinite(b.min_length) || b.min_length < 0)
-    throw Error("route sampler", "bounds",
-                fmt::format("min_length must be a finite non-negative number, got {}", b.min_length));
+  if (const auto problem = b.problem()) throw Error("route sampler", "bounds", *problem);
   std::map<std::string, std::size_t> index_of;
   for (std::size_t i = 0; i < scans.size(); ++i) index_of[scans.scan_at(i).name()] = i;
 
@@ -237,7 +233,7 @@ RouteSample sample_routes(const graph::ScanSet& scans, std::span<const std::stri
       SampledRoute r;
       r.scan = index[k];
       r.path = sp.path(start, goal);
-      r.heading = static_cast<double>(uniform_below(rng, 6284)) / 1000.0;  // 0.000 .. 6.283 < 2pi
+      r.heading = static_cast<double>(graph::uniform_below(rng, 6284)) / 1000.0;  // 0.000 .. 6.283 < 2pi
       r.distance = round_to(sp.distance(start, goal), 100.0);
       out.routes.push_back(std::move(r));
     };
@@ -282,12 +278,8 @@ RouteStats route_stats(std::span<const graph::PathRecord> routes) {
   s.edges.assign(edges.begin(), edges.end());
   s.with_distance = lengths.size();
   std::sort(lengths.begin(), lengths.end());
-  for (int q = 0; q < 3 && !lengths.empty(); ++q) {
-    const double pos = 0.25 * (q + 1) * static_cast<double>(lengths.size() - 1);
-    const auto lo = static_cast<std::size_t>(std::floor(pos));
-    const std::size_t hi = std::min(lo + 1, lengths.size() - 1);
-    s.quartiles[q] = lengths[lo] + (pos - static_cast<double>(lo)) * (lengths[hi] - lengths[lo]);
-  }
+  for (int q = 0; q < 3 && !lengths.empty(); ++q)
+    s.quartiles[q] = graph::linear_quantile(lengths, 0.25 * (q + 1));
   return s;
 }
 

@@ -7,8 +7,8 @@
 
 #include <avln/detail/json.hpp>
 #include <avln/graph/io.hpp>
+#include <avln/graph/seeded_random.hpp>
 #include <avln/planners/navigator.hpp>
-#include <avln/planners/seeded_random.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/trainer.hpp>
 #include <cmath>
@@ -630,7 +630,7 @@ struct FollowerTrainer::State {
         order.resize(train.size());
         for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int64_t>(i);
         for (std::size_t i = order.size(); i > 1; --i)
-          std::swap(order[i - 1], order[planners::uniform_below(data_rng, i)]);
+          std::swap(order[i - 1], order[graph::uniform_below(data_rng, i)]);
         position = 0;
       }
       batch.push_back(train[static_cast<std::size_t>(order[position++])]);

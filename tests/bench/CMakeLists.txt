@@ -9,7 +9,8 @@ foreach(source ${bench_sources})
   add_executable(${name} ${source})
   target_compile_options(${name} PRIVATE ${AVLN_WARNINGS})
   target_compile_definitions(${name} PRIVATE AVLN_DEFAULT_DATA="${AVLN_DEFAULT_DATA}")
-  target_link_libraries(${name} PRIVATE avln::graph avln::evaluation avln::planners avln_internal avln_test_support
+  target_link_libraries(${name} PRIVATE avln::graph avln::synthetic avln::evaluation avln::planners avln::continuous
+                        avln_internal avln_test_support
                         benchmark::benchmark)
   if(name STREQUAL "follower_bench")
     target_link_libraries(${name} PRIVATE avln::policy)

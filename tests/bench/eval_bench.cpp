@@ -5,7 +5,7 @@
 
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/evaluation/results.hpp>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
 
 #include "bench_data.hpp"

@@ -4,14 +4,14 @@
 // Usage: build/tests/bench/follower_bench [--benchmark_filter=Train]
 #include <benchmark/benchmark.h>
 
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
+#include <avln/graph/data/tokenizer.hpp>
 #include <avln/graph/panorama.hpp>
-#include <avln/graph/synthetic_world.hpp>
-#include <avln/graph/tokenizer.hpp>
 #include <avln/planners/navigator.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>
+#include <avln/synthetic/synthetic_world.hpp>
 #include <filesystem>
 #include <memory>
 

@@ -4,9 +4,9 @@
 #include <ompl/util/Console.h>
 
 #include <algorithm>
-#include <avln/graph/free_space_map.hpp>
+#include <avln/continuous/free_space_map.hpp>
+#include <avln/continuous/ompl_bridge.hpp>
 #include <avln/graph/scan_set.hpp>
-#include <avln/planners/ompl_bridge.hpp>
 #include <memory>
 #include <vector>
 

@@ -52,7 +52,7 @@ void BM_ShortestPath(benchmark::State& state) {
   const MemoryGraph memory = explored();
   const auto known = memory.known_vertices();
   const avln::graph::MemoryPathOptions options{
-      state.range(0) ? avln::graph::MemoryWeight::kMetres : avln::graph::MemoryWeight::kHops, true};
+      state.range(0) ? avln::graph::MemoryWeight::metres : avln::graph::MemoryWeight::hops, true};
   std::size_t i = 0;
   for (auto _ : state) {
     auto p = memory.find_path(known[i % known.size()], known[(i * 7 + 3) % known.size()], options);

@@ -2,9 +2,9 @@
 // file; feature cache build, open (10,567-row index) and row reads in float32 / float16.
 #include <benchmark/benchmark.h>
 
-#include <avln/graph/feature_cache.hpp>
-#include <avln/graph/feature_tsv.hpp>
-#include <avln/graph/object_observations.hpp>
+#include <avln/graph/features/feature_cache.hpp>
+#include <avln/graph/features/feature_tsv.hpp>
+#include <avln/graph/features/object_observations.hpp>
 #include <fstream>
 #include <random>
 

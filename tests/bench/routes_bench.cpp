@@ -4,7 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/route_sampler.hpp>
 

@@ -1,7 +1,7 @@
 // Speed of the synthetic world generator: the default world (12 houses) and a single house, in memory.
 #include <benchmark/benchmark.h>
 
-#include <avln/graph/synthetic_world.hpp>
+#include <avln/synthetic/synthetic_world.hpp>
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/evaluation/report.hpp>
 #include <avln/evaluation/results.hpp>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/io.hpp>
 #include <map>
 

@@ -2,7 +2,7 @@
 // Usage: const auto& scans = avln::test::toy_scans();  // scan "toy"
 #pragma once
 
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <string>
 

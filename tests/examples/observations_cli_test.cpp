@@ -1,7 +1,7 @@
 // `avln observations cache|info|objects` on generated TSV files, the real BBox folder and bad input.
 #include <gtest/gtest.h>
 
-#include <avln/graph/feature_tsv.hpp>
+#include <avln/graph/features/feature_tsv.hpp>
 
 #include "cli_runner.hpp"
 #include "test_data.hpp"

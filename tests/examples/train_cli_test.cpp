@@ -1,7 +1,7 @@
 // `avln train follower` and `avln run` on a small synthetic world: a run, its results, refusals.
 #include <gtest/gtest.h>
 
-#include <avln/graph/synthetic_world.hpp>
+#include <avln/synthetic/synthetic_world.hpp>
 #include <filesystem>
 
 #include "cli_runner.hpp"

@@ -1,7 +1,7 @@
 // R2R dataset files: expansion into episodes, the real splits of r2r-conventions 3.2, bad input.
 #include <gtest/gtest.h>
 
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/error.hpp>
 #include <set>
 

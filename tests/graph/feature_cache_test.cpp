@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <avln/graph/error.hpp>
-#include <avln/graph/feature_cache.hpp>
-#include <avln/graph/feature_tsv.hpp>
+#include <avln/graph/features/feature_cache.hpp>
+#include <avln/graph/features/feature_tsv.hpp>
 #include <cmath>
 #include <cstring>
 #include <fstream>

@@ -1,8 +1,9 @@
 // float16 conversion: known encodings, rounding ties to even, exhaustive round trip, error bounds.
+#include "features/float16.hpp"
+
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
-#include <avln/graph/float16.hpp>
 #include <bit>
 #include <cmath>
 #include <cstdint>

@@ -52,9 +52,9 @@ void check_invariants(const MemoryGraph& memory, const ShortestPaths& sp, std::m
   for (int q = 0; q < 20; ++q) {
     const VertexId a = known[rng() % known.size()];
     const VertexId b = known[rng() % known.size()];
-    const auto hops = memory.find_path(a, b, {Weight::kHops, true});
-    const auto metres = memory.find_path(a, b, {Weight::kMetres, true});
-    const auto inside = memory.find_path(a, b, {Weight::kMetres, false});
+    const auto hops = memory.find_path(a, b, {Weight::hops, true});
+    const auto metres = memory.find_path(a, b, {Weight::metres, true});
+    const auto inside = memory.find_path(a, b, {Weight::metres, false});
     RC_ASSERT(hops.has_value() == metres.has_value());
     if (!hops) {
       RC_ASSERT(!inside.has_value());
@@ -148,10 +148,10 @@ TEST(MemoryGraph, GhostsAndReset) {
   EXPECT_FALSE(memory.known(3));
   EXPECT_EQ(memory.num_edges(), 2u);
   EXPECT_EQ(memory.shortest_path(1, 2), (std::vector<VertexId>{1, 0, 2}));
-  EXPECT_TRUE(memory.find_path(1, 2, {Weight::kHops, false}).has_value());  // ghost ends, visited middle
+  EXPECT_TRUE(memory.find_path(1, 2, {Weight::hops, false}).has_value());  // ghost ends, visited middle
   memory.observe(3);
   EXPECT_EQ(memory.shortest_path(0, 3), (std::vector<VertexId>{0, 1, 3}));
-  EXPECT_FALSE(memory.find_path(0, 3, {Weight::kHops, false}).has_value());  // only via ghosts B or C
+  EXPECT_FALSE(memory.find_path(0, 3, {Weight::hops, false}).has_value());  // only via ghosts B or C
   memory.reset();
   EXPECT_EQ(memory.num_known(), 0u);
   EXPECT_FALSE(memory.has_edge(0, 1));
@@ -175,7 +175,7 @@ TEST(MemoryGraphErrors, UnreachableWithoutGhostsSaysWhy) {
   memory.observe(0);
   memory.observe(3);
   try {
-    (void)memory.shortest_path(0, 3, {Weight::kHops, false});
+    (void)memory.shortest_path(0, 3, {Weight::hops, false});
     FAIL() << "expected an error";
   } catch (const avln::graph::Error& e) {
     EXPECT_STREQ(e.what(),

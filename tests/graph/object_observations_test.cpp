@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <avln/graph/error.hpp>
-#include <avln/graph/object_observations.hpp>
+#include <avln/graph/features/object_observations.hpp>
 #include <cmath>
 #include <numeric>
 

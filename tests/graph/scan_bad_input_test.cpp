@@ -134,6 +134,20 @@ TEST(ScanBadInput, MissingFileAndFolder) {
   }
 }
 
+TEST(ScanBadInput, MissingFolderWithScanNamesNamesTheFolder) {
+  const auto missing = avln::test::temp_dir("scan-bad-input-folder") / "missing";
+  for (const std::vector<std::string>& names :
+       {std::vector<std::string>{}, std::vector<std::string>{"ghost"}}) {
+    try {
+      avln::graph::ScanSet::load(missing, names);
+      FAIL();
+    } catch (const avln::graph::Error& e) {
+      EXPECT_EQ(e.file(), missing.string());
+      EXPECT_EQ(std::string(e.what()), missing.string() + ": not a directory");
+    }
+  }
+}
+
 TEST(ScanBadInput, NoVertexIndexIsOutOfRange) {
   const Scan scan = Scan::parse(two_viewpoints(), "s", "ok.json");
   EXPECT_THROW((void)scan.degree(avln::graph::kNoVertex), std::out_of_range);

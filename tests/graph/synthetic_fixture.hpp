@@ -5,7 +5,7 @@
 #include <simdjson.h>
 #include <unistd.h>
 
-#include <avln/graph/synthetic_world.hpp>
+#include <avln/synthetic/synthetic_world.hpp>
 #include <filesystem>
 #include <string>
 

@@ -2,9 +2,9 @@
 // landmark; they are sentences with paraphrase variety.
 #include <gtest/gtest.h>
 
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
+#include <avln/graph/data/tokenizer.hpp>
 #include <avln/graph/scan_set.hpp>
-#include <avln/graph/tokenizer.hpp>
 #include <cctype>
 #include <cmath>
 #include <numbers>

@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
-#include <avln/graph/synthetic_world.hpp>
+#include <avln/synthetic/synthetic_world.hpp>
 #include <cmath>
 #include <numbers>
 #include <set>

@@ -1,11 +1,11 @@
 // The synthetic world: real loaders on its files, the file formats, determinism, option errors.
 #include <gtest/gtest.h>
 
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/error.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/graph/scan_set.hpp>
-#include <avln/graph/synthetic_world.hpp>
+#include <avln/synthetic/synthetic_world.hpp>
 #include <cctype>
 #include <set>
 

@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <avln/graph/data/tokenizer.hpp>
 #include <avln/graph/error.hpp>
-#include <avln/graph/tokenizer.hpp>
 
 #include "test_data.hpp"
 

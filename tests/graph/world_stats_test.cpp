@@ -2,8 +2,8 @@
 // beside it (the table is printed for the record), and bad input.
 #include <gtest/gtest.h>
 
+#include <avln/graph/data/world_stats.hpp>
 #include <avln/graph/error.hpp>
-#include <avln/graph/world_stats.hpp>
 #include <iostream>
 
 #include "synthetic_fixture.hpp"

@@ -1,5 +1,8 @@
-# Installs avln from BUILD_DIR into a fresh prefix, builds examples/consumer against it, runs it on a
-# small generated connectivity file. Invoked by ctest (test name: install.consumer).
+# Installs avln from BUILD_DIR into a fresh prefix, builds examples/consumer against it and runs its
+# programs: avln::graph on a small generated connectivity file, avln::planners + avln::synthetic on a
+# generated world, avln::continuous on the connectivity file. Then checks that the targets other than
+# avln::continuous name neither OMPL nor OctoMap, and builds the graph / planners consumers again with
+# OMPL and OctoMap hidden from find_package. Invoked by ctest (test name: install.consumer).
 set(work "${BUILD_DIR}/test-tmp/install-consumer")
 file(REMOVE_RECURSE "${work}")
 file(MAKE_DIRECTORY "${work}")
@@ -15,11 +18,40 @@ run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/consumer" -B "${work}/build" -G 
     -DCMAKE_PREFIX_PATH=${work}/prefix -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build "${work}/build")
 file(WRITE "${work}/tiny_connectivity.json"
-  "[{\"image_id\":\"a\",\"pose\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],\"included\":true,\"unobstructed\":[false,true,false]},"
-  "{\"image_id\":\"b\",\"pose\":[1,0,0,3,0,1,0,0,0,0,1,0,0,0,0,1],\"included\":true,\"unobstructed\":[true,false,true]},"
-  "{\"image_id\":\"c\",\"pose\":[1,0,0,3,0,1,0,4,0,0,1,0,0,0,0,1],\"included\":true,\"unobstructed\":[false,true,false]}]")
+  "[{\"image_id\":\"a\",\"pose\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],\"included\":true,\"height\":1.5,\"unobstructed\":[false,true,false]},"
+  "{\"image_id\":\"b\",\"pose\":[1,0,0,3,0,1,0,0,0,0,1,0,0,0,0,1],\"included\":true,\"height\":1.5,\"unobstructed\":[true,false,true]},"
+  "{\"image_id\":\"c\",\"pose\":[1,0,0,3,0,1,0,4,0,0,1,0,0,0,0,1],\"included\":true,\"height\":1.5,\"unobstructed\":[false,true,false]}]")
 run("${work}/build/consumer" "${work}/tiny_connectivity.json")
 if(NOT last_output MATCHES "tiny: 3 nodes, 2 edges" OR NOT last_output MATCHES "d\\(first, last node\\) = 7.000000 m over 3 viewpoints")
   message(FATAL_ERROR "unexpected consumer output: ${last_output}")
 endif()
 message(STATUS "consumer output: ${last_output}")
+
+run("${work}/build/consumer_continuous" "${work}/tiny_connectivity.json")
+if(NOT last_output MATCHES "continuous: solved 1")
+  message(FATAL_ERROR "unexpected consumer_continuous output: ${last_output}")
+endif()
+file(MAKE_DIRECTORY "${work}/world")
+run("${work}/build/consumer_planners" "${work}/world")
+if(NOT last_output MATCHES "synthetic: 2 scans, 10 routes sampled")
+  message(FATAL_ERROR "unexpected consumer_planners output: ${last_output}")
+endif()
+
+# Only avln::continuous may bring OMPL or OctoMap.
+file(GLOB main_exports "${work}/prefix/lib*/cmake/avln/avlnTargets*.cmake")
+foreach(export IN LISTS main_exports)
+  file(READ "${export}" text)
+  if(text MATCHES "ompl|octo")
+    message(FATAL_ERROR "${export} names OMPL or OctoMap")
+  endif()
+endforeach()
+run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/consumer" -B "${work}/build-plain" -G Ninja
+    -DCMAKE_PREFIX_PATH=${work}/prefix -DCMAKE_BUILD_TYPE=Release -DAVLN_CONSUMER_CONTINUOUS=OFF
+    -DCMAKE_DISABLE_FIND_PACKAGE_ompl=ON -DCMAKE_DISABLE_FIND_PACKAGE_octomap=ON)
+run(${CMAKE_COMMAND} --build "${work}/build-plain")
+file(REMOVE_RECURSE "${work}/world")
+file(MAKE_DIRECTORY "${work}/world")
+run("${work}/build-plain/consumer_planners" "${work}/world")
+if(NOT last_output MATCHES "synthetic: 2 scans, 10 routes sampled")
+  message(FATAL_ERROR "unexpected consumer_planners output without OMPL: ${last_output}")
+endif()

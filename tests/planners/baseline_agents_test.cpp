@@ -5,9 +5,9 @@
 
 #include <avln/graph/discrete_motion.hpp>
 #include <avln/graph/error.hpp>
+#include <avln/graph/seeded_random.hpp>
 #include <avln/planners/baseline_agents.hpp>
 #include <avln/planners/error.hpp>
-#include <avln/planners/seeded_random.hpp>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -164,22 +164,22 @@ TEST(SeededRandom, UniformIntCoversRangeDeterministically) {
   std::mt19937_64 a(42), b(42);
   std::vector<int> counts(12, 0);
   for (int i = 0; i < 12000; ++i) {
-    const int x = avln::planners::uniform_int(a, -11, 0);
-    ASSERT_EQ(x, avln::planners::uniform_int(b, -11, 0));
+    const int x = avln::graph::uniform_int(a, -11, 0);
+    ASSERT_EQ(x, avln::graph::uniform_int(b, -11, 0));
     ASSERT_GE(x, -11);
     ASSERT_LE(x, 0);
     ++counts[static_cast<std::size_t>(x + 11)];
   }
   for (int c : counts) EXPECT_NEAR(c, 1000, 150);
   std::mt19937_64 c(1);
-  EXPECT_EQ(avln::planners::uniform_below(c, 1), 0u);
-  EXPECT_THROW(avln::planners::uniform_int(c, 1, 0), avln::planners::Error);
+  EXPECT_EQ(avln::graph::uniform_below(c, 1), 0u);
+  EXPECT_THROW(avln::graph::uniform_int(c, 1, 0), avln::graph::Error);
 }
 
 RC_GTEST_PROP(SeededRandom, UniformBelowStaysInRange, (std::uint64_t seed, std::uint64_t n)) {
   RC_PRE(n > 0);
   std::mt19937_64 rng(seed);
-  RC_ASSERT(avln::planners::uniform_below(rng, n) < n);
+  RC_ASSERT(avln::graph::uniform_below(rng, n) < n);
 }
 
 avln::graph::ScanSet tiny_scans() {

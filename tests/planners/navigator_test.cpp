@@ -3,7 +3,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <avln/detail/json.hpp>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/planners/error.hpp>
 #include <avln/planners/navigator.hpp>

@@ -2,9 +2,9 @@
 // a few real val_seen episodes.
 #pragma once
 
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
+#include <avln/graph/data/tokenizer.hpp>
 #include <avln/graph/panorama.hpp>
-#include <avln/graph/tokenizer.hpp>
 #include <avln/planners/observation_source.hpp>
 #include <avln/policy/follower.hpp>
 #include <set>

@@ -4,9 +4,9 @@
 #pragma once
 
 #include <avln/detail/json.hpp>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
+#include <avln/graph/data/trajectory.hpp>
 #include <avln/graph/io.hpp>
-#include <avln/graph/trajectory.hpp>
 #include <filesystem>
 #include <string>
 #include <vector>

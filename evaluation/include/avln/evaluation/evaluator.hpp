@@ -16,9 +16,9 @@
 // length, as ED and SF do). Violations throw evaluation::Error naming the results file and instr_id.
 #pragma once
 
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
+#include <avln/graph/data/trajectory.hpp>
 #include <avln/graph/scan_set.hpp>
-#include <avln/graph/trajectory.hpp>
 #include <string>
 #include <unordered_map>
 #include <vector>

@@ -8,7 +8,7 @@
 // are ignored.
 #pragma once
 
-#include <avln/graph/trajectory.hpp>
+#include <avln/graph/data/trajectory.hpp>
 #include <filesystem>
 #include <string>
 #include <vector>

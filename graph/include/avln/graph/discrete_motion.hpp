@@ -5,6 +5,9 @@
 //        auto s = sim.new_episode(scan.index(start), 4.767, 0.0);   // snapped to 270 degrees, view 21
 //        auto nav = sim.navigable(s);                                // nav[0] is the current viewpoint
 //        s = sim.make_action(s, 1, 0, 0);                             // move to the most central neighbour
+// Lifetime: keeps a pointer to the scan, which must outlive it (constructing from a temporary does not
+// compile). Stateless between calls (the state is the caller's SimState): its const members may be
+// called from any number of threads.
 #pragma once
 
 #include <avln/graph/scan.hpp>
@@ -60,6 +63,9 @@ class DiscreteMotion {
   explicit DiscreteMotion(const Scan& scan);
   // Throws graph::Error for a non-positive size or a vfov outside (0, pi).
   DiscreteMotion(const Scan& scan, Options options);
+  // Would keep a dangling pointer.
+  explicit DiscreteMotion(const Scan&& scan) = delete;
+  DiscreteMotion(const Scan&& scan, Options options) = delete;
 
   const Scan& scan() const noexcept { return *scan_; }
   const Options& options() const noexcept { return options_; }

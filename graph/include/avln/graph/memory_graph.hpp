@@ -1,14 +1,18 @@
 // What one agent knows of a scan during an episode: the viewpoints it observed (visited), the ones it
 // only saw as neighbours (ghosts), the edges between them, and shortest paths inside that knowledge.
 // Usage: avln::graph::MemoryGraph memory(scan); memory.observe(start);
-//        auto walk = memory.shortest_path(here, there, {.weight = MemoryGraph::Weight::kMetres});
+//        auto walk = memory.shortest_path(here, there, {.weight = MemoryGraph::Weight::metres});
 //
 // observe(v) marks v visited and adds the edge v—c for every neighbour c it saw (all of v's scan
 // neighbours by default), as the released code's networkx memory graph does (`A:graph.py`). Edges keep
 // their scan length; a path's hop count is its number of edges. The state is a few flat vectors, so a
 // copy (one per beam-search hypothesis) costs a few kilobytes and no per-vertex allocation.
+// Lifetime: keeps a pointer to the scan, which must outlive it and its copies (constructing from a
+// temporary does not compile). Thread safety: concurrent const calls are safe; observe() and reset()
+// need exclusive access; distinct copies are independent.
 #pragma once
 
+#include <avln/graph/enum_names.hpp>
 #include <avln/graph/scan.hpp>
 #include <cstdint>
 #include <optional>
@@ -18,10 +22,10 @@
 namespace avln::graph {
 
 // Edge weight of memory-graph path searches: unit (hop count, the released code) or metres.
-enum class MemoryWeight { kHops, kMetres };
+enum class MemoryWeight { hops, metres };
 
 struct MemoryPathOptions {
-  MemoryWeight weight = MemoryWeight::kHops;
+  MemoryWeight weight = MemoryWeight::hops;
   // When false, a ghost can only be the source or the target of a path, never pass through it.
   bool through_ghosts = true;
 };
@@ -37,6 +41,7 @@ class MemoryGraph {
   };
 
   explicit MemoryGraph(const Scan& scan);
+  explicit MemoryGraph(const Scan&& scan) = delete;  // would keep a dangling pointer
 
   const Scan& scan() const noexcept { return *scan_; }
   // Forgets everything (a new episode).
@@ -92,3 +97,10 @@ class MemoryGraph {
 };
 
 }  // namespace avln::graph
+
+// Text names: "hops", "metres".
+template <>
+struct avln::EnumNames<avln::graph::MemoryWeight> {
+  static constexpr std::array<std::pair<graph::MemoryWeight, std::string_view>, 2> table{
+      {{graph::MemoryWeight::hops, "hops"}, {graph::MemoryWeight::metres, "metres"}}};
+};

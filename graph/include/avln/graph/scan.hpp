@@ -8,6 +8,8 @@
 // computed in double from the JSON decimals exactly as the Python envs do. A viewpoint is a graph
 // *node* (as in networkx) only if it owns an edge: the 8 isolated included viewpoints of the 90 scans
 // are vertices without edges; distances from or to them are +infinity.
+// A Scan is immutable once loaded: its const members may be called from any number of threads, and the
+// spans and references they return live as long as the Scan.
 #pragma once
 
 #include <Eigen/Core>

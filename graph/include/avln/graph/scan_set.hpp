@@ -1,6 +1,8 @@
 // The scans of a connectivity folder, with their all-pairs shortest paths, looked up by name.
 // Usage: auto scans = avln::graph::ScanSet::load("../shared/data/connectivity");
 //        const auto& sp = scans.paths("2t7WUuJeko7");
+// The set owns its scans and paths (stable addresses: references stay valid as long as the set, moves
+// included); it is immutable after load, so its const members may be called from any number of threads.
 #pragma once
 
 #include <avln/graph/scan.hpp>
@@ -16,7 +18,8 @@ class ScanSet {
  public:
   // Loads the scans of `dir`: those named in `names`, or, when empty, those of `dir/scans.txt` if it
   // exists, else every `*_connectivity.json`. Shortest paths are computed for all of them (threads:
-  // 0 = hardware concurrency). Throws graph::Error naming the file and item on bad input.
+  // 0 = hardware concurrency). Throws graph::Error naming the file and item on bad input, and
+  // graph::Error("<dir>", "", "not a directory") when `dir` is missing, whether or not `names` is given.
   static ScanSet load(const std::filesystem::path& dir, const std::vector<std::string>& names = {},
                       unsigned threads = 0);
   // Builds from scans already in memory.

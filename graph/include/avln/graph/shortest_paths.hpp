@@ -5,6 +5,8 @@
 // (d(u, v) comes from the Dijkstra run started at u), as networkx computes them, so they agree with
 // the Python values to the last bits or within 1e-13. Unreachable pairs, and any pair involving an
 // isolated viewpoint, have distance +infinity and next hop kNoVertex.
+// Lifetime: keeps a pointer to the scan, which must outlive it (constructing from a temporary does not
+// compile). Immutable once built: its const members may be called from any number of threads.
 #pragma once
 
 #include <avln/graph/scan.hpp>
@@ -19,6 +21,7 @@ inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 class ShortestPaths {
  public:
   explicit ShortestPaths(const Scan& scan);
+  explicit ShortestPaths(const Scan&& scan) = delete;  // would keep a dangling pointer
 
   std::size_t size() const noexcept { return n_; }
   double distance(VertexId from, VertexId to) const { return dist_[index(from, to)]; }

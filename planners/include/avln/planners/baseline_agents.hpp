@@ -7,10 +7,10 @@
 // 0, and records (viewpoint, heading, elevation) first and after every primitive except the final stop.
 #pragma once
 
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
+#include <avln/graph/data/trajectory.hpp>
 #include <avln/graph/discrete_motion.hpp>
 #include <avln/graph/scan_set.hpp>
-#include <avln/graph/trajectory.hpp>
 #include <cstdint>
 #include <random>
 #include <string_view>

@@ -18,11 +18,11 @@
 //   between non-adjacent viewpoints (the evaluator measures it geodesically) and repeats viewpoints.
 #pragma once
 
+#include <avln/graph/data/trajectory.hpp>
 #include <avln/graph/discrete_motion.hpp>
 #include <avln/graph/memory_graph.hpp>
 #include <avln/graph/scan.hpp>
 #include <avln/graph/shortest_paths.hpp>
-#include <avln/graph/trajectory.hpp>
 #include <span>
 #include <vector>
 
@@ -62,7 +62,7 @@ struct ExplorationPlan {
 Walk go_back_walk(const graph::Scan& scan, const ExplorationPlan& plan);
 
 struct LazyOptions {
-  graph::MemoryPathOptions path{graph::MemoryWeight::kMetres, false};
+  graph::MemoryPathOptions path{graph::MemoryWeight::metres, false};
 };
 
 // The lazy walk for `observations` (first = start) ending at `stop`. The agent observes each viewpoint

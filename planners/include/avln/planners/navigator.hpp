@@ -10,9 +10,9 @@
 // per-step data without forking the loop.
 #pragma once
 
+#include <avln/graph/data/trajectory.hpp>
 #include <avln/graph/discrete_motion.hpp>
 #include <avln/graph/scan_set.hpp>
-#include <avln/graph/trajectory.hpp>
 #include <avln/planners/observation_source.hpp>
 #include <avln/planners/scorer.hpp>
 #include <cstdint>

@@ -1,12 +1,12 @@
 // The ObservationSource over any graph::Observations (object annotations, CNN features, ...): the
 // panorama with the angle feature relative to the agent's heading and the candidate rows, as
-// graph::navigator_features builds them.
+// planners::navigator_features builds them.
 // Usage: auto objects = avln::graph::ObjectObservations::load("BBox", scans);
 //        avln::planners::ObservationFeatures features(objects);
 //        avln::planners::Navigator nav(scans, follower, {}, &features);
 #pragma once
 
-#include <avln/graph/observations.hpp>
+#include <avln/graph/features/observations.hpp>
 #include <avln/planners/observation_source.hpp>
 
 namespace avln::planners {

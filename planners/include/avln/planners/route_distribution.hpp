@@ -1,6 +1,7 @@
 // The joint distribution of a reference route set (for example R2R train) over (edge count, length
 // bin), which route sampling can follow (RouteSamplerOptions::match).
-// Usage: auto train = avln::planners::RouteDistribution::load({{"R2R/R2R_train.json"}});
+// Usage: const std::vector<std::filesystem::path> files{"R2R/R2R_train.json"};
+//        auto train = avln::planners::RouteDistribution::load(files);
 //        double p = train.share(5, train.length_bin(9.3));  // share of 5-edge routes in 9.3 m's bin
 //
 // Length bins: the reference lengths' deciles (the k/10 quantiles, k = 1..9, linear interpolation as
@@ -9,7 +10,7 @@
 // over all reference routes. Lengths are the records' `distance` fields.
 #pragma once
 
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <filesystem>
 #include <map>
 #include <span>

@@ -17,10 +17,11 @@
 // share of it, then a uniform candidate of the cell (cells the reference lacks get weight 0 and are
 // drawn only once nothing else remains). The per-scan allocation is the same either way. Each route
 // gets a uniform start heading in [0, 2pi) with 3 decimals.
-// Same seed, same bytes (mt19937_64 and planners::uniform_below).
+// Same seed, same bytes (mt19937_64 and graph::uniform_below).
 #pragma once
 
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
+#include <avln/graph/data/route_rule.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/route_distribution.hpp>
 #include <cstdint>
@@ -35,11 +36,8 @@
 
 namespace avln::planners {
 
-struct RouteBounds {
-  std::size_t min_edges = 4;
-  std::size_t max_edges = 6;
-  double min_length = 5.0;  // metres
-};
+// The route rule (graph::RouteRule, shared with the synthetic world): 4..6 edges, >= 5 m by default.
+using RouteBounds = graph::RouteRule;
 
 // (scan, start, goal) triples never to sample again.
 class RouteExclusions {

@@ -9,7 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <avln/graph/dataset.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/panorama.hpp>
 #include <avln/graph/scan.hpp>
 #include <cstddef>

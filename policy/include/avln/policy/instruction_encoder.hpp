@@ -6,7 +6,7 @@
 //        avln::policy::Follower f(config, avln::policy::vocabulary_encoder(vocab, 80), 1);
 #pragma once
 
-#include <avln/graph/tokenizer.hpp>
+#include <avln/graph/data/tokenizer.hpp>
 #include <avln/policy/follower.hpp>
 #include <memory>
 

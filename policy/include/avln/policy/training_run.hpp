@@ -6,8 +6,8 @@
 //                                   {.dir = "runs/a", .iterations = 2000, .identity = json}, std::cout);
 #pragma once
 
-#include <avln/graph/dataset.hpp>
-#include <avln/graph/trajectory.hpp>
+#include <avln/graph/data/dataset.hpp>
+#include <avln/graph/data/trajectory.hpp>
 #include <avln/policy/trainer.hpp>
 #include <filesystem>
 #include <functional>
