@@ -4,6 +4,7 @@
 #include <avln/graph/error.hpp>
 #include <avln/graph/graph_stats.hpp>
 #include <avln/graph/quantile.hpp>
+#include <avln/graph/scan_graph_traits.hpp>
 #include <boost/graph/connected_components.hpp>
 #include <cmath>
 
@@ -29,7 +30,7 @@ GraphStats compute_stats(const Scan& scan, const ShortestPaths& paths) {
 
   // Components over graph nodes only (Boost counts every vertex, so discount the edgeless ones).
   std::vector<int> component(scan.size());
-  const auto all = static_cast<std::size_t>(boost::connected_components(scan.graph(), component.data()));
+  const auto all = static_cast<std::size_t>(boost::connected_components(scan, component.data()));
   s.components = all - (scan.size() - s.nodes);
 
   for (VertexId v = 0; v < scan.size(); ++v) {

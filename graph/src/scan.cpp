@@ -112,7 +112,6 @@ Scan Scan::parse(std::string_view json, std::string name, const std::string& sou
   for (std::size_t u = 0; u < n; ++u) scan.offsets_[u + 1] += scan.offsets_[u];
   scan.adjacency_.resize(scan.offsets_[n]);
   scan.lengths_.resize(scan.offsets_[n]);
-  scan.graph_ = Graph(n);
   for (std::size_t u = 0; u < n; ++u) {
     if (!raw[u].included) continue;
     std::size_t slot = scan.offsets_[u];
@@ -123,7 +122,6 @@ Scan Scan::parse(std::string_view json, std::string name, const std::string& sou
       scan.adjacency_[slot] = static_cast<VertexId>(v);
       scan.lengths_[slot] = length;
       ++slot;
-      if (u < v) boost::add_edge(u, v, length, scan.graph_);
     }
   }
   return scan;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <avln/graph/scan_graph_traits.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <cmath>
@@ -73,11 +74,10 @@ RC_GTEST_PROP(GraphProperties, InvariantsOnRandomGraphs, ()) {
 RC_GTEST_PROP(GraphProperties, DistancesEqualBoostDijkstra, ()) {
   const Scan scan = *avln::test::gen_scan();
   const ShortestPaths sp(scan);
-  const auto& g = scan.graph();
   for (VertexId s = 0; s < scan.size(); ++s) {
     if (!scan.is_node(s)) continue;
     std::vector<double> dist(scan.size());
-    boost::dijkstra_shortest_paths(g, s, boost::distance_map(dist.data()));
+    boost::dijkstra_shortest_paths(scan, s, boost::distance_map(dist.data()));
     for (VertexId t = 0; t < scan.size(); ++t) {
       const double expected =
           dist[t] == std::numeric_limits<double>::max() ? avln::graph::kInfinity : dist[t];

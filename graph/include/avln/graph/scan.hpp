@@ -13,7 +13,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <boost/graph/adjacency_list.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -31,9 +30,6 @@ inline constexpr VertexId kNoVertex = std::numeric_limits<VertexId>::max();
 
 class Scan {
  public:
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
-                                      boost::property<boost::edge_weight_t, double>>;
-
   // Parses a connectivity JSON document; `source` names it in errors (usually the file path).
   static Scan parse(std::string_view json, std::string name, const std::string& source);
   // Loads `<dir>/<name>_connectivity.json`-style files; the scan name is the file name before
@@ -72,10 +68,8 @@ class Scan {
   // Included viewpoints without any edge: vertices here, absent from the reference graph.
   std::vector<VertexId> isolated_viewpoints() const;
 
-  // The navigation graph as a Boost Graph (vertex = viewpoint index, edge_weight = length).
-  const Graph& graph() const noexcept { return graph_; }
-
   // Compressed adjacency, for tight loops: neighbours of v are adjacency()[offsets()[v] .. offsets()[v+1]).
+  // <avln/graph/scan_graph_traits.hpp> makes the Scan a Boost Graph over it.
   std::span<const std::uint32_t> offsets() const noexcept { return offsets_; }
   std::span<const VertexId> adjacency() const noexcept { return adjacency_; }
   std::span<const double> lengths() const noexcept { return lengths_; }
@@ -93,7 +87,6 @@ class Scan {
   std::vector<std::uint32_t> offsets_;
   std::vector<VertexId> adjacency_;
   std::vector<double> lengths_;
-  Graph graph_;
 };
 
 // Euclidean distance of two positions as the R2R utilities compute it: squares summed in x, y, z
