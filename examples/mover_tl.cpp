@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
           planners::lazy_walk(scan, obs, plan.stop(), {{avln::graph::MemoryWeight::kHops, true}}),
           planners::released_lazy_rewrite(raw, memory),
           planners::first_visit_walk(raw)};
-      for (int m = 0; m < 6; ++m) total[m] += planners::walk_length(sp, walks[m]);
+      for (int m = 0; m < 6; ++m) total[m] += avln::graph::geodesic_length(sp, walks[m]);
     }
     const double n = static_cast<double>(episodes.size());
     std::printf("val_seen: %zu episodes, explore rate %.2f, seed %llu\n", episodes.size(), rate,

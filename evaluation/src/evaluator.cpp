@@ -39,12 +39,10 @@ graph::VertexId resolve(const graph::Scan& scan, const std::string& viewpoint, c
 
 }  // namespace
 
-const char* variant_name(Variant variant) { return variant == Variant::mp ? "mp" : "envdrop"; }
-
-Variant parse_variant(const std::string& name) {
-  if (name == "mp") return Variant::mp;
-  if (name == "envdrop") return Variant::envdrop;
-  throw Error("", "variant " + name, "expected mp or envdrop");
+Variant parse_variant(std::string_view name) {
+  if (const auto variant = parse_enum<Variant>(name)) return *variant;
+  throw Error("", fmt::format("variant '{}'", name),
+              "unknown variant (expected one of: " + enum_choices<Variant>() + ")");
 }
 
 Summary summarize(const std::vector<EpisodeMetrics>& episodes) {
@@ -163,16 +161,17 @@ EpisodeMetrics Evaluator::score_target(const Target& target, const std::string& 
                                 trajectory[k].viewpoint, trajectory[k - 1].viewpoint));
       }
     }
-    m.tl += paths.distance(prev, curr);
   }
+  m.tl = graph::geodesic_length(paths, visited);
   m.ne = paths.distance(visited.back(), goal);
   m.oe = paths.distance(visited.front(), goal);
   for (graph::VertexId v : visited) m.oe = std::min(m.oe, paths.distance(v, goal));
   m.sp = target.shortest;
   m.steps = trajectory.size() - 1;
-  const std::vector<graph::VertexId> query = options_.dedupe ? remove_repeats(visited) : visited;
+  const std::vector<graph::VertexId> query =
+      options_.dedupe ? graph::without_consecutive_repeats(visited) : visited;
   m.ndtw = ndtw(paths, target.reference, query, options_.dtw_threshold);
-  m.sdtw = m.ne <= options_.success_distance ? m.ndtw : 0.0;
+  m.sdtw = success_weighted_ndtw(m.ndtw, m.ne, options_.success_distance);
   m.cls = cls(paths, target.reference, query, options_.dtw_threshold);
   m.success = m.ne < options_.success_distance;
   m.oracle_success = m.oe < options_.success_distance;
@@ -211,7 +210,7 @@ Evaluation Evaluator::evaluate(const std::vector<graph::EpisodeResult>& results,
   if (!missing.empty()) {
     throw Error(source, id_item(missing.front()),
                 fmt::format("missing {} of {} expected instr_ids ({} rules): {}", missing.size(),
-                            expected_.size(), variant_name(options_.variant), list_ids(missing)));
+                            expected_.size(), enum_name(options_.variant), list_ids(missing)));
   }
   if (!unexpected.empty()) {
     out.warnings.push_back(fmt::format("{}: ignored {} unexpected instr_id(s): {}", source, unexpected.size(),

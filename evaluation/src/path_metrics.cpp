@@ -13,15 +13,6 @@ void require_nonempty(std::span<const graph::VertexId> reference, std::span<cons
 
 }  // namespace
 
-std::vector<graph::VertexId> remove_repeats(std::span<const graph::VertexId> query) {
-  std::vector<graph::VertexId> out;
-  out.reserve(query.size());
-  for (graph::VertexId v : query) {
-    if (out.empty() || out.back() != v) out.push_back(v);
-  }
-  return out;
-}
-
 double dtw(const graph::ShortestPaths& paths, std::span<const graph::VertexId> reference,
            std::span<const graph::VertexId> query) {
   require_nonempty(reference, query);
@@ -49,15 +40,11 @@ double ndtw(const graph::ShortestPaths& paths, std::span<const graph::VertexId> 
 double sdtw(const graph::ShortestPaths& paths, std::span<const graph::VertexId> reference,
             std::span<const graph::VertexId> query, double threshold) {
   const double value = ndtw(paths, reference, query, threshold);
-  return paths.distance(query.back(), reference.back()) <= threshold ? value : 0.0;
+  return success_weighted_ndtw(value, paths.distance(query.back(), reference.back()), threshold);
 }
 
-double path_length(const graph::ShortestPaths& paths, std::span<const graph::VertexId> path) {
-  double length = 0.0;
-  for (std::size_t k = 1; k < path.size(); ++k) {
-    if (path[k] != path[k - 1]) length += paths.distance(path[k - 1], path[k]);
-  }
-  return length;
+double success_weighted_ndtw(double ndtw, double navigation_error, double success_distance) {
+  return navigation_error <= success_distance ? ndtw : 0.0;
 }
 
 double cls(const graph::ShortestPaths& paths, std::span<const graph::VertexId> reference,
@@ -71,8 +58,8 @@ double cls(const graph::ShortestPaths& paths, std::span<const graph::VertexId> r
     coverage += std::exp(-nearest / threshold);
   }
   coverage /= static_cast<double>(reference.size());
-  const double expected = coverage * path_length(paths, reference);
-  const double denominator = expected + std::fabs(expected - path_length(paths, query));
+  const double expected = coverage * graph::geodesic_length(paths, reference);
+  const double denominator = expected + std::fabs(expected - graph::geodesic_length(paths, query));
   const double length_score = denominator == 0.0 ? 1.0 : expected / denominator;
   return coverage * length_score;
 }

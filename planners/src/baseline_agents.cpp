@@ -4,62 +4,31 @@
 #include <avln/planners/error.hpp>
 #include <avln/planners/seeded_random.hpp>
 #include <avln/planners/teacher.hpp>
+#include <avln/planners/trajectory_entry.hpp>
 
 namespace avln::planners {
-namespace {
-
-graph::TrajectoryEntry entry(const graph::DiscreteMotion& sim, const graph::SimState& state) {
-  return {sim.scan().viewpoint_id(state.viewpoint), state.heading, state.elevation};
-}
-
-}  // namespace
 
 BaselineKind parse_baseline_kind(std::string_view name) {
-  if (name == "stop") return BaselineKind::stop;
-  if (name == "shortest") return BaselineKind::shortest;
-  if (name == "random") return BaselineKind::random;
-  throw Error("", fmt::format("agent '{}'", name), "unknown baseline (expected stop, shortest or random)");
-}
-
-std::string_view to_string(BaselineKind kind) {
-  switch (kind) {
-    case BaselineKind::stop:
-      return "stop";
-    case BaselineKind::shortest:
-      return "shortest";
-    case BaselineKind::random:
-      return "random";
-  }
-  return "unknown";
+  if (const auto kind = parse_enum<BaselineKind>(name)) return *kind;
+  throw Error("", fmt::format("agent '{}'", name),
+              "unknown baseline (expected one of: " + enum_choices<BaselineKind>() + ")");
 }
 
 graph::Trajectory run_stop_agent(const graph::DiscreteMotion& sim, graph::VertexId start, double heading) {
-  return {entry(sim, sim.new_episode(start, heading, 0.0))};
+  return {trajectory_entry(sim.scan(), sim.new_episode(start, heading, 0.0))};
 }
 
 graph::Trajectory run_shortest_agent(const graph::DiscreteMotion& sim, const graph::ShortestPaths& paths,
                                      graph::VertexId start, double heading, graph::VertexId goal) {
-  const graph::Scan& scan = sim.scan();
-  const Teacher teacher(scan, paths);
-  graph::SimState state = sim.new_episode(start, heading, 0.0);
-  graph::Trajectory trajectory{entry(sim, state)};
-  // Each hop needs at most 6 turns, 2 tilts and the move; a longer walk means the teacher is stuck.
-  const std::size_t limit = 10 * (scan.size() + 1);
-  for (;;) {
-    const MotionAction action = teacher.mp_action(sim, state, goal);
-    if (action.is_stop()) return trajectory;
-    state = sim.make_action(state, action.index, action.heading, action.elevation);
-    trajectory.push_back(entry(sim, state));
-    if (trajectory.size() > limit)
-      throw Error(scan.name(),
-                  fmt::format("viewpoint {} -> {}", scan.viewpoint_id(start), scan.viewpoint_id(goal)),
-                  fmt::format("shortest agent did not reach the goal in {} primitives", limit));
-  }
+  const graph::SimState state = sim.new_episode(start, heading, 0.0);
+  graph::Trajectory trajectory{trajectory_entry(sim.scan(), state)};
+  Teacher(sim.scan(), paths).mp_walk(sim, state, goal, trajectory);
+  return trajectory;
 }
 
 graph::Trajectory RandomAgent::run(const graph::DiscreteMotion& sim, graph::VertexId start, double heading) {
   graph::SimState state = sim.new_episode(start, heading, 0.0);
-  graph::Trajectory trajectory{entry(sim, state)};
+  graph::Trajectory trajectory{trajectory_entry(sim.scan(), state)};
   int counter = uniform_int(rng_, -11, 0);
   for (int t = 0; t < kMaxPrimitives && counter < kMaxMoves; ++t) {
     if (counter < 0) {
@@ -71,7 +40,7 @@ graph::Trajectory RandomAgent::run(const graph::DiscreteMotion& sim, graph::Vert
     } else {
       state = sim.make_action(state, 0, 1, 0);
     }
-    trajectory.push_back(entry(sim, state));
+    trajectory.push_back(trajectory_entry(sim.scan(), state));
   }
   return trajectory;
 }

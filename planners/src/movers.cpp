@@ -3,6 +3,7 @@
 #include <avln/planners/error.hpp>
 #include <avln/planners/movers.hpp>
 #include <avln/planners/teacher.hpp>
+#include <avln/planners/trajectory_entry.hpp>
 #include <unordered_set>
 
 namespace avln::planners {
@@ -163,33 +164,14 @@ Walk first_visit_walk(std::span<const VertexId> raw) {
   return out;
 }
 
-double walk_length(const graph::ShortestPaths& paths, std::span<const VertexId> walk) {
-  double total = 0;
-  for (std::size_t i = 1; i < walk.size(); ++i) total += paths.distance(walk[i - 1], walk[i]);
-  return total;
-}
-
 graph::Trajectory walk_trajectory(const graph::DiscreteMotion& sim, const graph::ShortestPaths& paths,
                                   std::span<const VertexId> walk, double heading) {
   const graph::Scan& scan = sim.scan();
   if (walk.empty()) throw Error(scan.name(), "walk", "empty");
   const Teacher teacher(scan, paths);
-  auto entry = [&](const graph::SimState& s) {
-    return graph::TrajectoryEntry{scan.viewpoint_id(s.viewpoint), s.heading, s.elevation};
-  };
   graph::SimState state = sim.new_episode(walk.front(), heading, 0.0);
-  graph::Trajectory out{entry(state)};
-  const std::size_t limit = 10 * (scan.size() + 1);  // 6 turns, 2 tilts and a move per hop at most
-  for (std::size_t i = 1; i < walk.size(); ++i) {
-    for (std::size_t n = 0; state.viewpoint != walk[i]; ++n) {
-      if (n > limit)
-        throw Error(scan.name(), fmt::format("walk entry {}", i),
-                    fmt::format("viewpoint {} not reached in {} primitives", name_of(scan, walk[i]), limit));
-      const MotionAction a = teacher.mp_action(sim, state, walk[i]);
-      state = sim.make_action(state, a.index, a.heading, a.elevation);
-      out.push_back(entry(state));
-    }
-  }
+  graph::Trajectory out{trajectory_entry(scan, state)};
+  for (std::size_t i = 1; i < walk.size(); ++i) state = teacher.mp_walk(sim, state, walk[i], out);
   return out;
 }
 

@@ -2,7 +2,9 @@
 #include <avln/planners/error.hpp>
 #include <avln/planners/navigator.hpp>
 #include <avln/planners/teacher.hpp>
+#include <avln/planners/trajectory_entry.hpp>
 #include <cmath>
+#include <exception>
 #include <string>
 
 namespace avln::planners {
@@ -19,9 +21,33 @@ struct EpisodeRun {
   bool running = true;
 };
 
-graph::TrajectoryEntry entry(const graph::Scan& scan, const graph::SimState& s) {
-  return {scan.viewpoint_id(s.viewpoint), s.heading, s.elevation};
-}
+std::string episode_item(const graph::Episode& episode) { return "episode " + episode.instr_id; }
+
+// Closes the scorer's batch however run() leaves it: end() once after a begin() that returned. When an
+// exception is already on its way out, an exception of end() is dropped so that the first one reaches
+// the caller.
+class ScorerBatch {
+ public:
+  ScorerBatch(Scorer& scorer, std::span<const graph::Episode> episodes) : scorer_(scorer) {
+    scorer_.begin(episodes);
+  }
+  ScorerBatch(const ScorerBatch&) = delete;
+  ScorerBatch& operator=(const ScorerBatch&) = delete;
+  ~ScorerBatch() noexcept(false) {
+    if (std::uncaught_exceptions() == exceptions_) {
+      scorer_.end();
+      return;
+    }
+    try {
+      scorer_.end();
+    } catch (...) {  // the exception in flight is the one to report
+    }
+  }
+
+ private:
+  Scorer& scorer_;
+  int exceptions_ = std::uncaught_exceptions();
+};
 
 int teacher_action(const EpisodeRun& run) {
   if (run.goal == graph::kNoVertex) return -1;
@@ -31,28 +57,21 @@ int teacher_action(const EpisodeRun& run) {
 
 }  // namespace
 
-std::vector<std::string> viewpoint_path(const graph::Trajectory& trajectory) {
-  std::vector<std::string> out;
-  for (const auto& e : trajectory)
-    if (out.empty() || out.back() != e.viewpoint) out.push_back(e.viewpoint);
-  return out;
-}
-
 graph::SimState move_to_candidate(const graph::DiscreteMotion& motion, graph::SimState state,
                                   const graph::Candidate& target, graph::Trajectory& trajectory) {
   const auto& scan = motion.scan();
   const int row = target.point_id / graph::kHeadingCount;
   while (state.view_index / graph::kHeadingCount < row) {
     state = motion.make_action(state, 0, 0, 1);
-    trajectory.push_back(entry(scan, state));
+    trajectory.push_back(trajectory_entry(scan, state));
   }
   while (state.view_index / graph::kHeadingCount > row) {
     state = motion.make_action(state, 0, 0, -1);
-    trajectory.push_back(entry(scan, state));
+    trajectory.push_back(trajectory_entry(scan, state));
   }
   while (state.view_index != target.point_id) {
     state = motion.make_action(state, 0, 1, 0);
-    trajectory.push_back(entry(scan, state));
+    trajectory.push_back(trajectory_entry(scan, state));
   }
   const auto nav = motion.navigable(state);
   if (target.nav_index <= 0 || static_cast<std::size_t>(target.nav_index) >= nav.size() ||
@@ -61,7 +80,7 @@ graph::SimState move_to_candidate(const graph::DiscreteMotion& motion, graph::Si
                 "candidate not navigable at index " + std::to_string(target.nav_index) + " of view " +
                     std::to_string(target.point_id));
   state = motion.make_action(state, target.nav_index, 0, 0);
-  trajectory.push_back(entry(scan, state));
+  trajectory.push_back(trajectory_entry(scan, state));
   return state;
 }
 
@@ -101,25 +120,26 @@ std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode>
   runs.reserve(episodes.size());
   for (const auto& episode : episodes) {
     if (!scans_->contains(episode.scan))
-      throw Error(episode.instr_id, "scan " + episode.scan, "unknown scan");
+      throw Error(scans_->directory().string(), episode_item(episode), "unknown scan " + episode.scan);
     const auto& scan = scans_->scan(episode.scan);
+    if (episode.path.empty()) throw Error(scan.name(), episode_item(episode), "empty path");
     const auto start = scan.find(episode.start());
-    if (!start) throw Error(episode.instr_id, "viewpoint " + episode.start(), "unknown viewpoint");
+    if (!start) throw Error(scan.name(), episode_item(episode), "unknown start viewpoint " + episode.start());
     EpisodeRun run{
         &scan, &scans_->paths(episode.scan), graph::DiscreteMotion(scan), graph::kNoVertex, {}, {}, {}, true};
     if (episode.has_goal()) {
       const auto goal = scan.find(episode.goal());
-      if (!goal) throw Error(episode.instr_id, "viewpoint " + episode.goal(), "unknown viewpoint");
+      if (!goal) throw Error(scan.name(), episode_item(episode), "unknown goal viewpoint " + episode.goal());
       run.goal = *goal;
     } else if (options_.choice == Choice::teacher) {
-      throw Error(episode.instr_id, "goal", "teacher forcing needs an episode with a goal");
+      throw Error(scan.name(), episode_item(episode), "teacher forcing needs an episode with a goal");
     }
     run.state = run.motion.new_episode(*start, episode.heading, 0.0);
-    run.trajectory.push_back(entry(scan, run.state));
+    run.trajectory.push_back(trajectory_entry(scan, run.state));
     runs.push_back(std::move(run));
   }
 
-  scorer_->begin(episodes);
+  const ScorerBatch batch(*scorer_, episodes);
   const bool features = scorer_->needs_features();
   std::vector<StepObservation> observations;
   std::vector<Logits> logits;
@@ -162,7 +182,7 @@ std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode>
     for (std::size_t j = 0; j < observations.size(); ++j) {
       const auto& obs = observations[j];
       if (logits[j].size() != obs.stop_action() + 1)
-        throw Error(obs.episode->instr_id, "step " + std::to_string(step),
+        throw Error(obs.scan->name(), episode_item(*obs.episode) + " step " + std::to_string(step),
                     "scorer returned " + std::to_string(logits[j].size()) + " logits for " +
                         std::to_string(obs.stop_action() + 1) + " actions");
       switch (options_.choice) {
@@ -191,7 +211,6 @@ std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode>
       if (visitor) visitor->on_move(observations[j].slot, from, run.state);
     }
   }
-  scorer_->end();
 
   std::vector<graph::EpisodeResult> results;
   results.reserve(runs.size());

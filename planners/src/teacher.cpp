@@ -2,6 +2,7 @@
 
 #include <avln/planners/error.hpp>
 #include <avln/planners/teacher.hpp>
+#include <avln/planners/trajectory_entry.hpp>
 #include <cmath>
 #include <numbers>
 
@@ -63,6 +64,22 @@ MotionAction Teacher::mp_action(const graph::DiscreteMotion& sim, const graph::S
   if (h > target_heading && h - target_heading < std::numbers::pi) return {0, -1, 0};
   if (target_heading > h && target_heading - h > std::numbers::pi) return {0, -1, 0};
   return {0, 1, 0};
+}
+
+graph::SimState Teacher::mp_walk(const graph::DiscreteMotion& sim, graph::SimState state, VertexId goal,
+                                 graph::Trajectory& trajectory) const {
+  const VertexId start = state.viewpoint;
+  const std::size_t limit = 10 * (scan_->size() + 1);
+  for (std::size_t n = 0;; ++n) {
+    const MotionAction action = mp_action(sim, state, goal);
+    if (action.is_stop()) return state;
+    if (n == limit)
+      throw Error(scan_->name(),
+                  fmt::format("viewpoint {} -> {}", scan_->viewpoint_id(start), scan_->viewpoint_id(goal)),
+                  fmt::format("the MP teacher did not reach the goal in {} primitives", limit));
+    state = sim.make_action(state, action.index, action.heading, action.elevation);
+    trajectory.push_back(trajectory_entry(*scan_, state));
+  }
 }
 
 }  // namespace avln::planners

@@ -65,7 +65,7 @@ TEST_P(ReferenceMetrics, AggregatesMatch) {
   const auto& [agent, variant] = GetParam();
   const Evaluation out = evaluate(agent, variant);
   const auto file =
-      reference_dir() / ("metrics_" + agent + "_" + avln::evaluation::variant_name(variant) + ".json");
+      reference_dir() / ("metrics_" + agent + "_" + std::string(avln::enum_name(variant)) + ".json");
   simdjson::dom::parser parser;
   const auto root = avln::detail::parse_json(parser, avln::graph::read_text_file(file), file.string());
   expect_same(numbers_of(avln::detail::object(root, file.string(), ""), file.string()),
@@ -83,7 +83,7 @@ TEST_P(ReferenceMetrics, PerItemRowsMatch) {
   const auto& [agent, variant] = GetParam();
   const Evaluation out = evaluate(agent, variant);
   const auto file =
-      reference_dir() / ("per_item_" + agent + "_" + avln::evaluation::variant_name(variant) + ".json.gz");
+      reference_dir() / ("per_item_" + agent + "_" + std::string(avln::enum_name(variant)) + ".json.gz");
   // Compare our per-item writer's output, so the writer is checked too.
   simdjson::dom::parser ours_parser;
   const auto ours = avln::detail::array(
@@ -110,7 +110,7 @@ INSTANTIATE_TEST_SUITE_P(ValSeen, ReferenceMetrics,
                                             ::testing::Values(Variant::mp, Variant::envdrop)),
                          [](const auto& param_info) {
                            return std::get<0>(param_info.param) + "_" +
-                                  avln::evaluation::variant_name(std::get<1>(param_info.param));
+                                  std::string(avln::enum_name(std::get<1>(param_info.param)));
                          });
 
 TEST(ReferenceNoDedupe, RandomAgentNumbersOfSection62) {

@@ -12,6 +12,7 @@ namespace {
 
 using namespace avln::evaluation;
 using avln::graph::VertexId;
+using avln::graph::without_consecutive_repeats;
 
 const avln::graph::ShortestPaths& toy_paths() { return avln::test::toy_scans().paths("toy"); }
 VertexId v(const char* id) { return avln::test::toy_scans().scan("toy").index(id); }
@@ -49,11 +50,11 @@ TEST(PathMetrics, RepeatsCostInDtwButNotInCls) {
   // another row of cost >= 4: DTW = 8. CLS is the same, since a repeat adds no length or coverage.
   const std::vector<VertexId> r{v("a"), v("b"), v("c")};
   const std::vector<VertexId> q{v("a"), v("b"), v("e"), v("e"), v("b"), v("c")};
-  EXPECT_EQ(remove_repeats(q), (std::vector<VertexId>{v("a"), v("b"), v("e"), v("b"), v("c")}));
-  EXPECT_DOUBLE_EQ(dtw(toy_paths(), r, remove_repeats(q)), 4.0);
+  EXPECT_EQ(without_consecutive_repeats(q), (std::vector<VertexId>{v("a"), v("b"), v("e"), v("b"), v("c")}));
+  EXPECT_DOUBLE_EQ(dtw(toy_paths(), r, without_consecutive_repeats(q)), 4.0);
   EXPECT_DOUBLE_EQ(dtw(toy_paths(), r, q), 8.0);
-  EXPECT_DOUBLE_EQ(cls(toy_paths(), r, q), cls(toy_paths(), r, remove_repeats(q)));
-  EXPECT_DOUBLE_EQ(path_length(toy_paths(), q), 10.0);
+  EXPECT_DOUBLE_EQ(cls(toy_paths(), r, q), cls(toy_paths(), r, without_consecutive_repeats(q)));
+  EXPECT_DOUBLE_EQ(avln::graph::geodesic_length(toy_paths(), q), 10.0);
 }
 
 RC_GTEST_PROP(PathMetrics, PerfectPathScoresOne, (std::vector<bool> steps)) {
@@ -65,7 +66,7 @@ RC_GTEST_PROP(PathMetrics, PerfectPathScoresOne, (std::vector<bool> steps)) {
     if (forward && at < 3) ++at;
     walk.push_back(line[at]);
   }
-  const auto reference = remove_repeats(walk);
+  const auto reference = without_consecutive_repeats(walk);
   RC_ASSERT(ndtw(toy_paths(), reference, reference) == 1.0);
   RC_ASSERT(cls(toy_paths(), reference, walk) == 1.0);
   RC_ASSERT(ndtw(toy_paths(), reference, walk) <= 1.0);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <avln/evaluation/evaluator.hpp>
 #include <avln/graph/discrete_motion.hpp>
 #include <avln/graph/error.hpp>
 #include <avln/planners/baseline_agents.hpp>
@@ -15,6 +16,7 @@
 
 #include "../graph/motion_synthetic.hpp"
 #include "r2r_fixture.hpp"
+#include "synthetic_scans.hpp"
 #include "test_data.hpp"
 
 namespace {
@@ -245,13 +247,79 @@ TEST(BaselineErrors, NanHeading) {
 
 TEST(BaselineErrors, UnknownKind) {
   EXPECT_EQ(avln::planners::parse_baseline_kind("random"), BaselineKind::random);
-  EXPECT_EQ(avln::planners::to_string(BaselineKind::shortest), "shortest");
+  EXPECT_EQ(avln::enum_name(BaselineKind::shortest), "shortest");
   try {
     avln::planners::parse_baseline_kind("greedy");
     FAIL() << "no error";
   } catch (const avln::planners::Error& e) {
-    EXPECT_STREQ(e.what(), "agent 'greedy': unknown baseline (expected stop, shortest or random)");
+    EXPECT_STREQ(e.what(), "agent 'greedy': unknown baseline (expected one of: stop, shortest, random)");
   }
+}
+
+// ---- The agents on a synthetic world generated in the test (no real data needed).
+
+const avln::graph::ScanSet& synthetic() { return avln::test::synthetic_scans().scans; }
+const std::vector<avln::graph::Episode>& synthetic_val_seen() {
+  return avln::test::synthetic_scans().val_seen.episodes();
+}
+
+TEST(BaselineAgentsSynthetic, ShortestAgentReachesTheGoalWithTlEqualToTheShortestDistance) {
+  const auto& episodes = synthetic_val_seen();
+  ASSERT_GE(episodes.size(), 20u);
+  const auto results = run_baseline(BaselineKind::shortest, synthetic(), episodes, 0);
+  ASSERT_EQ(results.size(), episodes.size());
+  const avln::evaluation::Evaluator evaluator(synthetic(), episodes,
+                                              {.variant = avln::evaluation::Variant::envdrop});
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& ep = episodes[i];
+    const auto& scan = synthetic().scan(ep.scan);
+    const auto& t = results[i].trajectory;
+    EXPECT_EQ(results[i].instr_id, ep.instr_id);
+    EXPECT_EQ(t.back().viewpoint, ep.goal()) << ep.instr_id;
+    std::vector<avln::graph::VertexId> walk;
+    for (const auto& e : t) walk.push_back(scan.index(e.viewpoint));
+    walk = avln::graph::without_consecutive_repeats(walk);
+    EXPECT_EQ(walk, synthetic().paths(ep.scan).path(walk.front(), walk.back())) << ep.instr_id;
+    const auto m = evaluator.score(ep.instr_id, t);
+    EXPECT_TRUE(m.success) << ep.instr_id;
+    EXPECT_EQ(m.ne, 0.0) << ep.instr_id;
+    EXPECT_NEAR(m.tl, m.sp, 1e-9) << ep.instr_id;
+    EXPECT_DOUBLE_EQ(m.tl, avln::graph::geodesic_length(synthetic().paths(ep.scan), walk));
+    EXPECT_NEAR(m.spl, 1.0, 1e-9) << ep.instr_id;
+  }
+}
+
+TEST(BaselineAgentsSynthetic, StopAgentRecordsTheSnappedStartPoseOnly) {
+  const auto results = run_baseline(BaselineKind::stop, synthetic(), synthetic_val_seen(), 0);
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& t = results[i].trajectory;
+    ASSERT_EQ(t.size(), 1u);
+    EXPECT_EQ(t[0].viewpoint, synthetic_val_seen()[i].start());
+    EXPECT_EQ(t[0].elevation, 0.0);
+    EXPECT_NEAR(t[0].heading,
+                avln::graph::heading_step(synthetic_val_seen()[i].heading) * avln::graph::kHeadingStep,
+                1e-12);
+  }
+}
+
+TEST(BaselineAgentsSynthetic, RandomAgentFollowsRuleAndIsDeterministicPerSeed) {
+  auto episodes = avln::test::synthetic_scans().train.episodes();
+  const auto a = run_baseline(BaselineKind::random, synthetic(), episodes, 7);
+  const auto b = run_baseline(BaselineKind::random, synthetic(), episodes, 7);
+  const auto c = run_baseline(BaselineKind::random, synthetic(), episodes, 8);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    expect_random_rule(synthetic(), episodes[i], a[i].trajectory);
+    EXPECT_EQ(a[i].trajectory, b[i].trajectory);
+    differ += a[i].trajectory != c[i].trajectory ? 1 : 0;
+  }
+  EXPECT_GT(differ, a.size() / 2);
+}
+
+TEST(BaselineErrors, KindNamesFollowTheEnumConvention) {
+  EXPECT_EQ(avln::enum_choices<BaselineKind>(), "stop, shortest, random");
+  for (BaselineKind kind : {BaselineKind::stop, BaselineKind::shortest, BaselineKind::random})
+    EXPECT_EQ(avln::planners::parse_baseline_kind(avln::enum_name(kind)), kind);
 }
 
 }  // namespace

@@ -3,12 +3,14 @@
 #include <rapidcheck/gtest.h>
 
 #include <algorithm>
+#include <avln/evaluation/evaluator.hpp>
 #include <avln/planners/error.hpp>
 #include <avln/planners/movers.hpp>
 #include <random>
 #include <unordered_set>
 
 #include "random_scan.hpp"
+#include "synthetic_scans.hpp"
 #include "test_data.hpp"
 
 using avln::test::error_of;
@@ -53,7 +55,7 @@ TEST(Movers, AppendixBReleasedRewrite) {
   const ShortestPaths sp(scan);
   const double tl =
       sp.distance(A, B) + sp.distance(B, A) + sp.distance(A, C) + sp.distance(C, D) + sp.distance(D, F);
-  EXPECT_DOUBLE_EQ(avln::planners::walk_length(sp, expected), tl);
+  EXPECT_DOUBLE_EQ(avln::graph::geodesic_length(sp, expected), tl);
 }
 
 TEST(Movers, AppendixBGoBackAndLazy) {
@@ -66,7 +68,7 @@ TEST(Movers, AppendixBGoBackAndLazy) {
   const Walk lazy = avln::planners::lazy_walk(scan, plan.observations(), plan.stop());
   EXPECT_EQ(lazy, (Walk{A, B, A, C, D, F}));
   const ShortestPaths sp(scan);
-  EXPECT_LT(avln::planners::walk_length(sp, lazy), avln::planners::walk_length(sp, back));
+  EXPECT_LT(avln::graph::geodesic_length(sp, lazy), avln::graph::geodesic_length(sp, back));
 }
 
 TEST(Movers, FirstVisitWalkKeepsFirstOccurrences) {
@@ -126,7 +128,7 @@ void check_movers(const Scan& scan, const ShortestPaths& sp, const ExplorationPl
   }
   RC_ASSERT(in_order(back, obs, false));
   RC_ASSERT(in_order(lazy, obs, true));
-  RC_ASSERT(avln::planners::walk_length(sp, lazy) <= avln::planners::walk_length(sp, back) + 1e-9);
+  RC_ASSERT(avln::graph::geodesic_length(sp, lazy) <= avln::graph::geodesic_length(sp, back) + 1e-9);
   // Replay the agent's memory: every lazy move is an edge it knows, between viewpoints it has observed
   // (only the last of each tunnel is new).
   MemoryGraph memory(scan);
@@ -213,15 +215,17 @@ Walk viewpoints_of(const Scan& scan, const avln::graph::Trajectory& t) {
   return out;
 }
 
-TEST(Movers, TrajectoriesRetraceTheWalksOnRealScans) {
-  AVLN_REQUIRE_DATA();
-  const auto& scans = avln::test::real_scans();
-  std::mt19937_64 rng(13);
-  for (std::size_t i = 0; i < scans.size(); i += 10) {
+// For `plans` random plans in every `stride`-th scan: the lazy walk's trajectory retraces it, the
+// released rewrite's trajectory ends at the stop viewpoint with the rewrite's TL, and the evaluator
+// charges the trajectory the walk's geodesic length.
+void check_trajectories(const avln::graph::ScanSet& scans, std::size_t stride, int plans,
+                        std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = 0; i < scans.size(); i += stride) {
     const Scan& scan = scans.scan_at(i);
     const ShortestPaths& sp = scans.paths_at(i);
     const avln::graph::DiscreteMotion sim(scan);
-    for (int k = 0; k < 5; ++k) {
+    for (int k = 0; k < plans; ++k) {
       const ExplorationPlan plan = random_plan(scan, rng);
       const Walk lazy = avln::planners::lazy_walk(scan, plan.observations(), plan.stop());
       const auto trajectory = avln::planners::walk_trajectory(sim, sp, lazy, 1.0);
@@ -232,9 +236,58 @@ TEST(Movers, TrajectoriesRetraceTheWalksOnRealScans) {
       const Walk rewritten = avln::planners::released_lazy_rewrite(plan.raw_sequence(), full);
       const auto t2 = avln::planners::walk_trajectory(sim, sp, rewritten, 1.0);
       EXPECT_EQ(t2.back().viewpoint, scan.viewpoint_id(plan.stop()));
-      EXPECT_NEAR(avln::planners::walk_length(sp, viewpoints_of(scan, t2)),
-                  avln::planners::walk_length(sp, rewritten), 1e-9);
+      EXPECT_NEAR(avln::graph::geodesic_length(sp, viewpoints_of(scan, t2)),
+                  avln::graph::geodesic_length(sp, rewritten), 1e-9);
     }
+  }
+}
+
+TEST(Movers, TrajectoriesRetraceTheWalksOnRealScans) {
+  AVLN_REQUIRE_DATA();
+  check_trajectories(avln::test::real_scans(), 10, 5, 13);
+}
+
+// ---- The same properties on a synthetic world generated in the test (no real data needed).
+
+TEST(MoversSynthetic, PlanPropertiesOnSyntheticScans) {
+  const auto& scans = avln::test::synthetic_scans().scans;
+  std::mt19937_64 rng(11);
+  for (std::size_t i = 0; i < scans.size(); ++i)
+    for (int k = 0; k < 20; ++k)
+      EXPECT_NO_THROW(check_movers(scans.scan_at(i), scans.paths_at(i), random_plan(scans.scan_at(i), rng)))
+          << scans.scan_at(i).name();
+}
+
+TEST(MoversSynthetic, TrajectoriesRetraceTheWalksOnSyntheticScans) {
+  check_trajectories(avln::test::synthetic_scans().scans, 1, 8, 13);
+}
+
+TEST(MoversSynthetic, EvaluatorChargesTheWalksGeodesicLength) {
+  // A lazy walk made into an official trajectory and scored: TL is the walk's geodesic length, the
+  // navigation error the distance from the stop viewpoint to the goal.
+  const auto& world = avln::test::synthetic_scans();
+  const avln::evaluation::Evaluator evaluator(world.scans, world.val_seen.episodes(),
+                                              {.variant = avln::evaluation::Variant::envdrop});
+  std::mt19937_64 rng(5);
+  for (const auto& ep : world.val_seen.episodes()) {
+    const Scan& scan = world.scans.scan(ep.scan);
+    const ShortestPaths& sp = world.scans.paths(ep.scan);
+    // Along the shortest path to the goal, exploring one random neighbour at each step.
+    ExplorationPlan plan;
+    plan.start = scan.index(ep.start());
+    for (VertexId at = plan.start, goal = scan.index(ep.goal()); at != goal;) {
+      const VertexId next = sp.next_hop(at, goal);
+      plan.steps.push_back(NavigationStep{{{scan.neighbors(at)[rng() % scan.degree(at)]}}, next});
+      at = next;
+    }
+    plan.steps.push_back(NavigationStep{});
+    const Walk lazy = avln::planners::lazy_walk(scan, plan.observations(), plan.stop());
+    const auto trajectory =
+        avln::planners::walk_trajectory(avln::graph::DiscreteMotion(scan), sp, lazy, ep.heading);
+    const auto m = evaluator.score(ep.instr_id, trajectory);
+    EXPECT_NEAR(m.tl, avln::graph::geodesic_length(sp, lazy), 1e-9) << ep.instr_id;
+    EXPECT_EQ(m.ne, 0.0) << ep.instr_id;
+    EXPECT_GE(m.tl, m.sp - 1e-9) << ep.instr_id;
   }
 }
 

@@ -13,9 +13,11 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "synthetic_scans.hpp"
 #include "test_data.hpp"
 
 using avln::test::error_of;
@@ -217,6 +219,112 @@ TEST(OmplBridgeBadInput, NanPointInPolylineCheck) {
                                              {std::numeric_limits<double>::quiet_NaN(), 0, 0}};
   EXPECT_NE(error_of([&] { map.first_blocked_segment(line); }).find("17DRP5sb8fy: point (nan, 0, 0)"),
             std::string::npos);
+}
+
+// ---- The bridge on the houses of a synthetic world generated in the test (no real data needed).
+
+const graph::ScanSet& synthetic() { return test::synthetic_scans().scans; }
+
+graph::VertexId first_node(const graph::Scan& scan) {
+  graph::VertexId v = 0;
+  while (!scan.is_node(v)) ++v;
+  return v;
+}
+
+TEST(OmplSynthetic, PlannerDataIsTheNavigationGraph) {
+  for (std::size_t i = 0; i < synthetic().size(); ++i) {
+    const graph::Scan& scan = synthetic().scan_at(i);
+    auto si = std::make_shared<ompl::base::SpaceInformation>(scan_state_space(scan));
+    const ompl::base::PlannerDataPtr data = scan_planner_data(scan, si);
+    ASSERT_EQ(data->numVertices(), scan.num_included()) << scan.name();
+    EXPECT_EQ(data->numEdges(), 2 * scan.num_edges()) << scan.name();
+    for (unsigned k = 0; k < data->numVertices(); ++k) {
+      const auto v = static_cast<graph::VertexId>(data->getVertex(k).getTag());
+      const auto* values =
+          data->getVertex(k).getState()->as<ompl::base::RealVectorStateSpace::StateType>()->values;
+      EXPECT_EQ(Eigen::Vector3d(values[0], values[1], values[2]), scan.position(v));
+      for (graph::VertexId n : scan.neighbors(v)) {
+        unsigned target = 0;
+        while (target < data->numVertices() && data->getVertex(target).getTag() != static_cast<int>(n))
+          ++target;
+        ASSERT_LT(target, data->numVertices());
+        EXPECT_TRUE(data->edgeExists(k, target)) << scan.name();
+      }
+    }
+  }
+}
+
+TEST(OmplSynthetic, PathBetweenFarViewpointsIsFreeAndNoLongerThanTheGraph) {
+  for (std::size_t i = 0; i < synthetic().size(); ++i) {
+    const graph::Scan& scan = synthetic().scan_at(i);
+    const graph::ShortestPaths& sp = synthetic().paths_at(i);
+    const auto [from, to] = far_pair(scan, sp);
+    for (bool shortcut : {true, false}) {
+      OmplPlanOptions options;
+      options.shortcut = shortcut;
+      const OmplPlanner planner(scan, graph::FreeSpaceMap::build(scan), options);
+      const OmplPath path = planner.plan(from, to);
+      ASSERT_TRUE(path.solved()) << scan.name();
+      EXPECT_EQ(path.waypoints.front(), scan.position(from));
+      EXPECT_EQ(path.waypoints.back(), scan.position(to));
+      EXPECT_EQ(planner.map().first_blocked_segment(path.waypoints), std::nullopt) << scan.name();
+      EXPECT_DOUBLE_EQ(path.length, polyline_length(path.waypoints));
+      EXPECT_LE(path.length, sp.distance(from, to) + 1e-9) << scan.name();
+      EXPECT_GE(path.length, (scan.position(to) - scan.position(from)).norm() - 1e-9) << scan.name();
+    }
+  }
+}
+
+TEST(OmplSynthetic, SameSeedSamePathAndSameViewpointIsZeroLength) {
+  const graph::Scan& scan = synthetic().scan_at(0);
+  const auto [from, to] = far_pair(scan, synthetic().paths_at(0));
+  const OmplPlanner planner(scan, graph::FreeSpaceMap::build(scan));
+  const OmplPath first = planner.plan(from, to);
+  const OmplPath second = planner.plan(scan.viewpoint_id(from), scan.viewpoint_id(to));
+  ASSERT_TRUE(first.solved());
+  EXPECT_EQ(first.waypoints, second.waypoints);
+  EXPECT_EQ(first.length, second.length);
+  const OmplPath still = planner.plan(first_node(scan), first_node(scan));
+  ASSERT_EQ(still.waypoints.size(), 1u);
+  EXPECT_EQ(still.length, 0.0);
+}
+
+TEST(OmplSynthetic, GraphShortestPathPolylinesAreFree) {
+  const graph::Scan& scan = synthetic().scan_at(1);
+  const graph::ShortestPaths& sp = synthetic().paths_at(1);
+  const auto map = graph::FreeSpaceMap::build(scan);
+  std::size_t checked = 0;
+  for (graph::VertexId u = 0; u < scan.size(); u += 2)
+    for (graph::VertexId v = 0; v < scan.size(); v += 3)
+      if (u != v && sp.distance(u, v) != graph::kInfinity) {
+        const auto line = graph_path_polyline(scan, sp.path(u, v));
+        ASSERT_EQ(map.first_blocked_segment(line), std::nullopt);
+        EXPECT_NEAR(polyline_length(line), sp.distance(u, v), 1e-9);
+        ++checked;
+      }
+  EXPECT_GT(checked, 10u);
+}
+
+TEST(OmplSyntheticBadInput, ErrorsNameTheScanAndTheItem) {
+  const graph::Scan& scan = synthetic().scan_at(0);
+  const OmplPlanner planner(scan, graph::FreeSpaceMap::build(scan));
+  EXPECT_EQ(error_of([&] { planner.plan("nope", scan.viewpoint_id(first_node(scan))); }),
+            scan.name() + ": viewpoint nope: unknown viewpoint");
+  EXPECT_EQ(
+      error_of([&] { planner.plan(first_node(scan), 100000); }),
+      fmt::format("{}: viewpoint #100000: index out of range ({} viewpoints)", scan.name(), scan.size()));
+  const std::vector<graph::VertexId> path = {first_node(scan), 9999};
+  EXPECT_EQ(error_of([&] { graph_path_polyline(scan, path); }),
+            fmt::format("{}: viewpoint #9999: index out of range ({} viewpoints)", scan.name(), scan.size()));
+  OmplPlanOptions options;
+  options.time_limit = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(error_of([&] { OmplPlanner(scan, graph::FreeSpaceMap::build(scan), options); }),
+            scan.name() + ": time limit: nan s is not a positive finite duration");
+  const std::vector<Eigen::Vector3d> line = {scan.position(first_node(scan)),
+                                             {std::numeric_limits<double>::quiet_NaN(), 0, 0}};
+  EXPECT_NE(
+      error_of([&] { planner.map().first_blocked_segment(line); }).find(scan.name() + ": point (nan, 0, 0)"),
+      std::string::npos);
 }
 
 }  // namespace

@@ -8,8 +8,10 @@
 #include <cmath>
 #include <numbers>
 #include <set>
+#include <tuple>
 
 #include "random_scan.hpp"
+#include "synthetic_scans.hpp"
 #include "test_data.hpp"
 
 using avln::test::error_of;
@@ -78,31 +80,69 @@ const ScanSet& two_scans() {
 }
 const std::vector<std::string> kTwo{"2t7WUuJeko7", "gZ6f7yhEvPG"};
 
-TEST(RouteSampler, SameSeedSameBytesOtherSeedOtherRoutes) {
-  AVLN_REQUIRE_DATA();
-  const auto a = sample_routes(two_scans(), kTwo, 300, {}, {{}, 5});
-  const auto b = sample_routes(two_scans(), kTwo, 300, {}, {{}, 5});
-  const auto c = sample_routes(two_scans(), kTwo, 300, {}, {{}, 6});
-  EXPECT_EQ(avln::planners::routes_json(two_scans(), a.routes),
-            avln::planners::routes_json(two_scans(), b.routes));
-  EXPECT_NE(avln::planners::routes_json(two_scans(), a.routes),
-            avln::planners::routes_json(two_scans(), c.routes));
+// Train's routes, scans and (scan, start, goal) exclusions, loaded once.
+struct Train {
+  avln::graph::Dataset dataset;
+  std::vector<std::string> names;
+  RouteExclusions exclusions;
+};
+const Train& train() {
+  static const Train t = [] {
+    Train x{avln::graph::Dataset::load(avln::test::data_dir() / "R2R" / "R2R_train.json"), {}, {}};
+    x.names = x.dataset.scans();
+    for (const auto& r : x.dataset.paths()) x.exclusions.add(r.scan, r.path.front(), r.path.back());
+    return x;
+  }();
+  return t;
 }
 
-TEST(RouteSampler, ExcludedRoutesAreNeverSampled) {
-  AVLN_REQUIRE_DATA();
-  const auto all = sample_routes(two_scans(), kTwo, avln::planners::kAllRoutes, {});
+// The tests below run twice: on two real scans (skipped without the data) and on the first two
+// houses of a synthetic world generated in the test (at positions 0 and 1 of its ScanSet).
+enum class Source { real, synthetic };
+
+class RouteSamplerOnScans : public ::testing::TestWithParam<Source> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == Source::real) AVLN_REQUIRE_DATA();
+  }
+  bool real() const { return GetParam() == Source::real; }
+  const ScanSet& scans() const { return real() ? two_scans() : avln::test::synthetic_scans().scans; }
+  const std::vector<std::string>& names() const {
+    static const std::vector<std::string> synthetic(
+        avln::test::synthetic_scans().world.train_scans().begin(),
+        avln::test::synthetic_scans().world.train_scans().begin() + 2);
+    return real() ? kTwo : synthetic;
+  }
+  // The routes to match: R2R train, or the synthetic world's train split.
+  const std::vector<avln::graph::PathRecord>& reference_routes() const {
+    return real() ? train().dataset.paths() : avln::test::synthetic_scans().train.paths();
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(, RouteSamplerOnScans, ::testing::Values(Source::real, Source::synthetic),
+                         [](const auto& p) { return p.param == Source::real ? "real" : "synthetic"; });
+
+TEST_P(RouteSamplerOnScans, SameSeedSameBytesOtherSeedOtherRoutes) {
+  const auto a = sample_routes(scans(), names(), 300, {}, {{}, 5});
+  const auto b = sample_routes(scans(), names(), 300, {}, {{}, 5});
+  const auto c = sample_routes(scans(), names(), 300, {}, {{}, 6});
+  EXPECT_EQ(avln::planners::routes_json(scans(), a.routes), avln::planners::routes_json(scans(), b.routes));
+  EXPECT_NE(avln::planners::routes_json(scans(), a.routes), avln::planners::routes_json(scans(), c.routes));
+}
+
+TEST_P(RouteSamplerOnScans, ExcludedRoutesAreNeverSampled) {
+  const auto all = sample_routes(scans(), names(), avln::planners::kAllRoutes, {});
   RouteExclusions ex;
   for (std::size_t i = 0; i < all.routes.size(); i += 2) {
     const auto& r = all.routes[i];
-    const auto& scan = two_scans().scan_at(r.scan);
+    const auto& scan = scans().scan_at(r.scan);
     ex.add(scan.name(), scan.viewpoint_id(r.path.front()), scan.viewpoint_id(r.path.back()));
   }
-  const auto rest = sample_routes(two_scans(), kTwo, avln::planners::kAllRoutes, ex);
+  const auto rest = sample_routes(scans(), names(), avln::planners::kAllRoutes, ex);
   EXPECT_EQ(rest.available, all.routes.size() - ex.size());
   EXPECT_EQ(rest.routes.size(), rest.available);
   for (const auto& r : rest.routes) {
-    const auto& scan = two_scans().scan_at(r.scan);
+    const auto& scan = scans().scan_at(r.scan);
     EXPECT_FALSE(
         ex.contains(scan.name(), scan.viewpoint_id(r.path.front()), scan.viewpoint_id(r.path.back())));
   }
@@ -120,14 +160,31 @@ TEST(RouteSampler, ExclusionsFromAnR2RFile) {
   EXPECT_FALSE(ex.contains(first.scan, first.path.back(), first.path.front()));
 }
 
-TEST(RouteSampler, SpreadFollowsFilteredYieldOfSize) {
-  AVLN_REQUIRE_DATA();
-  const auto& set = two_scans();
+TEST(RouteSamplerSynthetic, ExclusionsFromAnR2RFile) {
+  const auto& world = avln::test::synthetic_scans();
+  const auto file = avln::test::write_file(avln::test::temp_dir("routes-synthetic-exclude") / "val_seen.json",
+                                           world.world.files().at("R2R/R2R_val_seen.json"));
+  RouteExclusions ex;
+  ex.add_file(file);
+  std::set<std::tuple<std::string, std::string, std::string>> distinct;
+  for (const auto& r : world.val_seen.paths()) distinct.insert({r.scan, r.path.front(), r.path.back()});
+  ASSERT_GT(distinct.size(), 5u);
+  EXPECT_EQ(ex.size(), distinct.size());
+  for (const auto& [scan, start, goal] : distinct) {
+    EXPECT_TRUE(ex.contains(scan, start, goal));
+    if (!distinct.contains({scan, goal, start})) {
+      EXPECT_FALSE(ex.contains(scan, goal, start));
+    }
+  }
+}
+
+TEST_P(RouteSamplerOnScans, SpreadFollowsFilteredYieldOfSize) {
+  const auto& set = scans();
   double w[2];
   for (std::size_t i = 0; i < 2; ++i)
     w[i] = static_cast<double>(count_candidates(set, i, {})) /
            static_cast<double>(set.scan_at(i).num_nodes() - 1);
-  const auto sample = sample_routes(set, kTwo, 300, {});
+  const auto sample = sample_routes(set, names(), 300, {});
   ASSERT_EQ(sample.routes.size(), 300u);
   std::size_t first = 0;
   for (const auto& r : sample.routes) first += r.scan == 0 ? 1 : 0;
@@ -135,16 +192,15 @@ TEST(RouteSampler, SpreadFollowsFilteredYieldOfSize) {
   EXPECT_NE(first, 150u);  // the two scans differ in yield
 }
 
-TEST(RouteSampler, JsonRoundTripsThroughTheR2RReader) {
-  AVLN_REQUIRE_DATA();
-  const auto sample = sample_routes(two_scans(), kTwo, 50, {}, {{}, 9});
+TEST_P(RouteSamplerOnScans, JsonRoundTripsThroughTheR2RReader) {
+  const auto sample = sample_routes(scans(), names(), 50, {}, {{}, 9});
   const auto data =
-      avln::graph::Dataset::parse(avln::planners::routes_json(two_scans(), sample.routes, 100), "x");
+      avln::graph::Dataset::parse(avln::planners::routes_json(scans(), sample.routes, 100), "x");
   const auto& back = data.paths();
   ASSERT_EQ(back.size(), 50u);
-  EXPECT_NO_THROW(data.validate(two_scans()));
+  EXPECT_NO_THROW(data.validate(scans()));
   for (std::size_t i = 0; i < back.size(); ++i) {
-    const auto& scan = two_scans().scan_at(sample.routes[i].scan);
+    const auto& scan = scans().scan_at(sample.routes[i].scan);
     EXPECT_EQ(back[i].path_id, 100 + static_cast<long long>(i));
     EXPECT_EQ(back[i].scan, scan.name());
     ASSERT_EQ(back[i].path.size(), sample.routes[i].path.size());
@@ -152,22 +208,6 @@ TEST(RouteSampler, JsonRoundTripsThroughTheR2RReader) {
     EXPECT_EQ(back[i].heading, sample.routes[i].heading);
     EXPECT_EQ(back[i].distance, sample.routes[i].distance);
   }
-}
-
-// Train's routes, scans and (scan, start, goal) exclusions, loaded once.
-struct Train {
-  avln::graph::Dataset dataset;
-  std::vector<std::string> names;
-  RouteExclusions exclusions;
-};
-const Train& train() {
-  static const Train t = [] {
-    Train x{avln::graph::Dataset::load(avln::test::data_dir() / "R2R" / "R2R_train.json"), {}, {}};
-    x.names = x.dataset.scans();
-    for (const auto& r : x.dataset.paths()) x.exclusions.add(r.scan, r.path.front(), r.path.back());
-    return x;
-  }();
-  return t;
 }
 
 avln::planners::RouteStats stats_of(const avln::planners::RouteSample& sample) {
@@ -206,28 +246,26 @@ TEST(RouteSampler, MatchingTrainFollowsTrainsDistribution) {
     EXPECT_NEAR(got.quartiles[q] / want.quartiles[q], 1.0, 0.10) << "quartile " << q;
 }
 
-TEST(RouteSampler, MatchingIsSeededAndFollowsTheProtocol) {
-  AVLN_REQUIRE_DATA();
-  const auto& t = train();
+TEST_P(RouteSamplerOnScans, MatchingIsSeededAndFollowsTheProtocol) {
   RouteSamplerOptions o;
-  o.match = avln::planners::RouteDistribution(t.dataset.paths(), "R2R_train.json");
+  o.match = avln::planners::RouteDistribution(reference_routes(), "R2R_train.json");
   o.seed = 3;
-  const auto a = sample_routes(two_scans(), kTwo, 300, {}, o);
-  const auto b = sample_routes(two_scans(), kTwo, 300, {}, o);
+  const auto a = sample_routes(scans(), names(), 300, {}, o);
+  const auto b = sample_routes(scans(), names(), 300, {}, o);
   o.seed = 4;
-  const auto c = sample_routes(two_scans(), kTwo, 300, {}, o);
-  const auto uniform = sample_routes(two_scans(), kTwo, 300, {}, {{}, 3});
-  const auto json = avln::planners::routes_json(two_scans(), a.routes);
-  EXPECT_EQ(json, avln::planners::routes_json(two_scans(), b.routes));
-  EXPECT_NE(json, avln::planners::routes_json(two_scans(), c.routes));
-  EXPECT_NE(json, avln::planners::routes_json(two_scans(), uniform.routes));
+  const auto c = sample_routes(scans(), names(), 300, {}, o);
+  const auto uniform = sample_routes(scans(), names(), 300, {}, {{}, 3});
+  const auto json = avln::planners::routes_json(scans(), a.routes);
+  EXPECT_EQ(json, avln::planners::routes_json(scans(), b.routes));
+  EXPECT_NE(json, avln::planners::routes_json(scans(), c.routes));
+  EXPECT_NE(json, avln::planners::routes_json(scans(), uniform.routes));
   std::size_t first = 0, first_uniform = 0;  // same per-scan allocation as uniform sampling
   for (const auto& r : a.routes) first += r.scan == 0 ? 1 : 0;
   for (const auto& r : uniform.routes) first_uniform += r.scan == 0 ? 1 : 0;
   EXPECT_EQ(first, first_uniform);
   std::set<std::pair<std::size_t, std::pair<VertexId, VertexId>>> seen;
   for (const auto& r : a.routes) {
-    const auto& sp = two_scans().paths_at(r.scan);
+    const auto& sp = scans().paths_at(r.scan);
     EXPECT_EQ(r.path, sp.path(r.path.front(), r.path.back()));
     EXPECT_GE(r.path.size(), 5u);
     EXPECT_LE(r.path.size(), 7u);
@@ -236,11 +274,10 @@ TEST(RouteSampler, MatchingIsSeededAndFollowsTheProtocol) {
   }
 }
 
-TEST(RouteSampler, MatchingEveryCandidateWritesThemAll) {
-  AVLN_REQUIRE_DATA();
+TEST_P(RouteSamplerOnScans, MatchingEveryCandidateWritesThemAll) {
   RouteSamplerOptions o;
-  o.match = avln::planners::RouteDistribution(train().dataset.paths(), "R2R_train.json");
-  const auto all = sample_routes(two_scans(), kTwo, avln::planners::kAllRoutes, {}, o);
+  o.match = avln::planners::RouteDistribution(reference_routes(), "R2R_train.json");
+  const auto all = sample_routes(scans(), names(), avln::planners::kAllRoutes, {}, o);
   EXPECT_EQ(all.routes.size(), all.available);
   std::set<std::pair<std::size_t, std::pair<VertexId, VertexId>>> seen;
   for (const auto& r : all.routes) seen.insert({r.scan, {r.path.front(), r.path.back()}});
@@ -282,34 +319,29 @@ TEST(RouteSampler, StatsHistogramAndQuartiles) {
   EXPECT_DOUBLE_EQ(s.quartiles[2], 3.25);
 }
 
-TEST(RouteSamplerErrors, EmptyScanList) {
-  AVLN_REQUIRE_DATA();
-  EXPECT_EQ(error_of([] { (void)sample_routes(two_scans(), {}, 10, {}); }),
+TEST_P(RouteSamplerOnScans, EmptyScanList) {
+  EXPECT_EQ(error_of([this] { (void)sample_routes(scans(), {}, 10, {}); }),
             "route sampler: scan list: empty: name at least one scan");
 }
 
-TEST(RouteSamplerErrors, CountTheScansCannotSupplyWritesWhatExists) {
-  AVLN_REQUIRE_DATA();
-  const auto sample = sample_routes(two_scans(), kTwo, 1000000, {});
+TEST_P(RouteSamplerOnScans, CountTheScansCannotSupplyWritesWhatExists) {
+  const auto sample = sample_routes(scans(), names(), 1000000, {});
   EXPECT_TRUE(sample.short_of_request());
   EXPECT_EQ(sample.routes.size(), sample.available);
   EXPECT_GT(sample.available, 100u);
 }
 
-TEST(RouteSamplerErrors, UnknownScan) {
-  AVLN_REQUIRE_DATA();
+TEST_P(RouteSamplerOnScans, UnknownScan) {
   const std::vector<std::string> names{"nope"};
-  EXPECT_NE(
-      error_of([&] { (void)sample_routes(two_scans(), names, 10, {}); }).find(": scan nope: unknown scan"),
-      std::string::npos);
+  EXPECT_NE(error_of([&] { (void)sample_routes(scans(), names, 10, {}); }).find("scan nope: unknown scan"),
+            std::string::npos);
 }
 
-TEST(RouteSamplerErrors, BadBounds) {
-  AVLN_REQUIRE_DATA();
+TEST_P(RouteSamplerOnScans, BadBounds) {
   RouteSamplerOptions o;
   o.bounds.min_edges = 5;
   o.bounds.max_edges = 4;
-  EXPECT_EQ(error_of([&] { (void)sample_routes(two_scans(), kTwo, 10, {}, o); }),
+  EXPECT_EQ(error_of([&] { (void)sample_routes(scans(), names(), 10, {}, o); }),
             "route sampler: bounds: need 1 <= min_edges <= max_edges, got 5..4");
 }
 

@@ -6,6 +6,7 @@
 #include <avln/planners/teacher_lookahead.hpp>
 #include <random>
 
+#include "synthetic_scans.hpp"
 #include "test_data.hpp"
 
 namespace {
@@ -13,16 +14,15 @@ namespace {
 using avln::graph::VertexId;
 using avln::planners::Teacher;
 
-TEST(TeacherLookahead, FollowsShortestPathsOnRealScans) {
-  AVLN_REQUIRE_DATA();
-  const auto& scans = avln::test::real_scans();
+// Random (from, goal, view, steps) in every `stride`-th scan, `pairs` per scan; returns the number checked.
+int check_lookahead(const avln::graph::ScanSet& scans, std::size_t stride, int pairs) {
   std::mt19937_64 rng(3);
   int checked = 0, not_candidate = 0;
-  for (std::size_t i = 0; i < scans.size(); i += 5) {
+  for (std::size_t i = 0; i < scans.size(); i += stride) {
     const auto& scan = scans.scan_at(i);
     const auto& sp = scans.paths_at(i);
     const Teacher teacher(scan, sp);
-    for (int k = 0; k < 20; ++k) {
+    for (int k = 0; k < pairs; ++k) {
       const auto from = static_cast<VertexId>(rng() % scan.size());
       const auto goal = static_cast<VertexId>(rng() % scan.size());
       if (!scan.is_node(from) || !std::isfinite(sp.distance(from, goal))) continue;
@@ -36,7 +36,8 @@ TEST(TeacherLookahead, FollowsShortestPathsOnRealScans) {
         continue;
       }
       const auto path = sp.path(from, goal);
-      ASSERT_EQ(ahead.size(), std::min(steps + 1, path.size()));
+      EXPECT_EQ(ahead.size(), std::min(steps + 1, path.size()));
+      if (ahead.size() != std::min(steps + 1, path.size())) continue;
       for (std::size_t s = 0; s < ahead.size(); ++s) {
         EXPECT_EQ(ahead[s].at, path[s]);
         EXPECT_EQ(ahead[s].is_stop(), s + 1 == path.size());
@@ -51,15 +52,21 @@ TEST(TeacherLookahead, FollowsShortestPathsOnRealScans) {
       ++checked;
     }
   }
-  EXPECT_GT(checked, 300);
   EXPECT_LE(not_candidate * 50, checked);
+  return checked;
 }
 
-TEST(TeacherLookahead, ExplorationTargetsPointToTheGoalFromEachPosition) {
+TEST(TeacherLookahead, FollowsShortestPathsOnRealScans) {
   AVLN_REQUIRE_DATA();
-  const auto& scans = avln::test::real_scans();
-  const auto& scan = scans.scan_at(0);
-  const auto& sp = scans.paths_at(0);
+  EXPECT_GT(check_lookahead(avln::test::real_scans(), 5, 20), 300);
+}
+
+TEST(TeacherLookaheadSynthetic, FollowsShortestPathsOnSyntheticScans) {
+  EXPECT_GT(check_lookahead(avln::test::synthetic_scans().scans, 1, 100), 300);
+}
+
+// Exploration targets for random 3-hop explorations in `scan`; returns the number checked (50 at most).
+int check_exploration_targets(const avln::graph::Scan& scan, const avln::graph::ShortestPaths& sp) {
   const Teacher teacher(scan, sp);
   std::mt19937_64 rng(5);
   int checked = 0;
@@ -73,6 +80,7 @@ TEST(TeacherLookahead, ExplorationTargetsPointToTheGoalFromEachPosition) {
     int view = 12;
     for (int h = 0; h < 3; ++h) {
       const auto cands = avln::graph::panorama_candidates(scan, at, view);
+      if (cands.empty()) break;  // only vertical neighbours (stairs): none is a candidate
       const auto& c = cands[rng() % cands.size()];
       walk.push_back(c.viewpoint);
       at = c.viewpoint;
@@ -80,7 +88,8 @@ TEST(TeacherLookahead, ExplorationTargetsPointToTheGoalFromEachPosition) {
     }
     try {
       const auto targets = avln::planners::exploration_teacher_actions(teacher, from, 12, walk, goal);
-      ASSERT_EQ(targets.size(), walk.size() + 1);
+      EXPECT_EQ(targets.size(), walk.size() + 1);
+      if (targets.size() != walk.size() + 1) continue;
       for (std::size_t l = 0; l < targets.size(); ++l) {
         const VertexId pos = l == 0 ? from : walk[l - 1];
         EXPECT_EQ(targets[l].at, pos);
@@ -95,12 +104,23 @@ TEST(TeacherLookahead, ExplorationTargetsPointToTheGoalFromEachPosition) {
     } catch (const avln::planners::Error&) {
     }
   }
-  EXPECT_GE(checked, 40);
+  return checked;
 }
 
-TEST(TeacherLookaheadErrors, ExplorationMoveNotACandidate) {
+TEST(TeacherLookahead, ExplorationTargetsPointToTheGoalFromEachPosition) {
   AVLN_REQUIRE_DATA();
-  const auto& scans = avln::test::real_scans();
+  EXPECT_GE(
+      check_exploration_targets(avln::test::real_scans().scan_at(0), avln::test::real_scans().paths_at(0)),
+      40);
+}
+
+TEST(TeacherLookaheadSynthetic, ExplorationTargetsPointToTheGoalFromEachPosition) {
+  const auto& scans = avln::test::synthetic_scans().scans;
+  for (std::size_t i = 0; i < scans.size(); ++i)
+    EXPECT_GE(check_exploration_targets(scans.scan_at(i), scans.paths_at(i)), 40) << scans.scan_at(i).name();
+}
+
+void check_move_not_a_candidate(const avln::graph::ScanSet& scans) {
   const auto& scan = scans.scan_at(0);
   const Teacher teacher(scan, scans.paths_at(0));
   VertexId from = 0;
@@ -113,6 +133,15 @@ TEST(TeacherLookaheadErrors, ExplorationMoveNotACandidate) {
     EXPECT_EQ(std::string(e.what()), scan.name() + ": exploration entry 0: " + scan.viewpoint_id(from) +
                                          " is not a candidate of " + scan.viewpoint_id(from));
   }
+}
+
+TEST(TeacherLookaheadErrors, ExplorationMoveNotACandidate) {
+  AVLN_REQUIRE_DATA();
+  check_move_not_a_candidate(avln::test::real_scans());
+}
+
+TEST(TeacherLookaheadErrors, ExplorationMoveNotACandidateSynthetic) {
+  check_move_not_a_candidate(avln::test::synthetic_scans().scans);
 }
 
 }  // namespace

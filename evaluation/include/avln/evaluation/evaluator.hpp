@@ -14,12 +14,18 @@
 // Every trajectory is validated: not empty, known graph viewpoints, first entry = the episode start,
 // every move along a graph edge (unless Options::allow_jumps: a jump is then charged its geodesic
 // length, as ED and SF do). Violations throw evaluation::Error naming the results file and instr_id.
+//
+// Lifetimes and threads: an Evaluator refers to its ScanSet, which must outlive it (a temporary is
+// refused), and holds its own copy of the episodes. It changes nothing after construction: evaluate()
+// and score() may run on several threads at once.
 #pragma once
 
 #include <avln/graph/dataset.hpp>
+#include <avln/graph/enum_names.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/graph/trajectory.hpp>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -27,9 +33,20 @@ namespace avln::evaluation {
 
 enum class Variant { mp, envdrop };
 
-// "mp" / "envdrop"; parse_variant throws evaluation::Error for anything else.
-const char* variant_name(Variant variant);
-Variant parse_variant(const std::string& name);
+}  // namespace avln::evaluation
+
+template <>
+struct avln::EnumNames<avln::evaluation::Variant> {
+  using Variant = avln::evaluation::Variant;
+  static constexpr std::array<std::pair<Variant, std::string_view>, 2> table{
+      {{Variant::mp, "mp"}, {Variant::envdrop, "envdrop"}}};
+};
+
+namespace avln::evaluation {
+
+// "mp" or "envdrop" (avln::enum_name gives the name back); throws evaluation::Error naming the bad
+// value and the choices otherwise.
+Variant parse_variant(std::string_view name);
 
 struct Options {
   Variant variant = Variant::mp;
@@ -84,6 +101,8 @@ class Evaluator {
   // evaluation::Error naming the instr_id for an unknown scan or viewpoint, an episode without a goal
   // (test split), or ids that two different episodes share.
   Evaluator(const graph::ScanSet& scans, std::vector<graph::Episode> episodes, Options options = {});
+  Evaluator(const graph::ScanSet&& scans, std::vector<graph::Episode> episodes,
+            Options options = {}) = delete;
 
   // Scores `results` by the variant's id rules; `source` names the results in errors.
   Evaluation evaluate(const std::vector<graph::EpisodeResult>& results,

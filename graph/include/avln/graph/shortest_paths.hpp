@@ -10,6 +10,7 @@
 #include <avln/graph/scan.hpp>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 namespace avln::graph {
@@ -40,5 +41,14 @@ class ShortestPaths {
   std::vector<VertexId> next_;  // first hop of the tree rooted at the source
   std::vector<VertexId> pred_;  // predecessor in the tree rooted at the source
 };
+
+// The length of a walk as the evaluator charges it (TL): the distances of consecutive entries summed,
+// that is the edge lengths where they are neighbours, the geodesic distance for a jump, 0 for a repeat.
+inline double geodesic_length(const ShortestPaths& paths, std::span<const VertexId> walk) {
+  double total = 0;
+  for (std::size_t i = 1; i < walk.size(); ++i)
+    if (walk[i] != walk[i - 1]) total += paths.distance(walk[i - 1], walk[i]);
+  return total;
+}
 
 }  // namespace avln::graph

@@ -5,10 +5,13 @@
 //
 // Every agent starts at the episode's start viewpoint with the dataset heading (snapped) and elevation
 // 0, and records (viewpoint, heading, elevation) first and after every primitive except the final stop.
+// The functions only read their arguments and may run on several threads at once; a RandomAgent
+// draws from its own generator (one agent per thread).
 #pragma once
 
 #include <avln/graph/dataset.hpp>
 #include <avln/graph/discrete_motion.hpp>
+#include <avln/graph/enum_names.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/graph/trajectory.hpp>
 #include <cstdint>
@@ -20,9 +23,20 @@ namespace avln::planners {
 
 enum class BaselineKind { stop, shortest, random };
 
-// "stop", "shortest" or "random"; throws planners::Error otherwise.
+}  // namespace avln::planners
+
+template <>
+struct avln::EnumNames<avln::planners::BaselineKind> {
+  using Kind = avln::planners::BaselineKind;
+  static constexpr std::array<std::pair<Kind, std::string_view>, 3> table{
+      {{Kind::stop, "stop"}, {Kind::shortest, "shortest"}, {Kind::random, "random"}}};
+};
+
+namespace avln::planners {
+
+// "stop", "shortest" or "random" (avln::enum_name gives the name back); throws planners::Error
+// naming the bad value and the choices otherwise.
 BaselineKind parse_baseline_kind(std::string_view name);
-std::string_view to_string(BaselineKind kind);
 
 // The start pose only.
 graph::Trajectory run_stop_agent(const graph::DiscreteMotion& sim, graph::VertexId start, double heading);

@@ -1,9 +1,9 @@
 // Movers: turn what an exploring agent needs to observe into the walk it physically makes, at the
 // viewpoint level (the trajectory length TL depends only on it).
 // Usage: avln::planners::ExplorationPlan plan{start, steps};
-//        auto back = go_back_walk(scan, plan);                                   // return after each
-//        exploration auto lazy = lazy_walk(scan, plan.observations(), plan.stop());          // paper's late
-//        action-taking double tl = walk_length(paths, lazy);
+//        auto back = avln::planners::go_back_walk(scan, plan);  // returns after each exploration
+//        auto lazy = avln::planners::lazy_walk(scan, plan.observations(), plan.stop());  // late action
+//        double tl = avln::graph::geodesic_length(paths, lazy);  // TL, as the evaluator charges it
 //
 // go-back: after exploring a direction the agent retraces its exploration back to the navigation
 //   viewpoint, then makes the next exploration or the navigation move (the paper's "w/o lazy").
@@ -16,6 +16,8 @@
 //   rewrite of the raw path with hop-count memory paths through ghosts; truncated at the first
 //   occurrence of the final viewpoint, which is appended directly: the output may end with a jump
 //   between non-adjacent viewpoints (the evaluator measures it geodesically) and repeats viewpoints.
+// Every function only reads its arguments (scans, memory graphs, plans) and may run on several threads
+// at once; none keeps a reference after it returns.
 #pragma once
 
 #include <avln/graph/discrete_motion.hpp>
@@ -80,12 +82,9 @@ Walk released_lazy_rewrite(std::span<const graph::VertexId> raw, const graph::Me
 // the final entry. Consecutive entries need not be adjacent.
 Walk first_visit_walk(std::span<const graph::VertexId> raw);
 
-// Trajectory length as the evaluator measures it: geodesic distances of consecutive entries summed.
-double walk_length(const graph::ShortestPaths& paths, std::span<const graph::VertexId> walk);
-
 // The walk as simulator primitives, for a results file: the start pose (new_episode(walk[0], heading, 0)),
 // then one entry per primitive, the MP shortest-path agent's turns, tilts and move toward each next
-// entry (planners::Teacher::mp_action). Repeated entries add nothing; a step between non-neighbours
+// entry (planners::Teacher::mp_walk). Repeated entries add nothing; a step between non-neighbours
 // (the released rewrite's final jump) is walked along the scan's shortest path. Throws planners::Error
 // when an entry cannot be reached.
 graph::Trajectory walk_trajectory(const graph::DiscreteMotion& sim, const graph::ShortestPaths& paths,

@@ -4,6 +4,9 @@
 // Usage: auto objects = avln::graph::ObjectObservations::load("BBox", scans);
 //        avln::planners::ObservationFeatures features(objects);
 //        avln::planners::Navigator nav(scans, follower, {}, &features);
+//
+// Refers to its graph::Observations (which must outlive it; a temporary is refused) and changes
+// nothing: fill() may run on several threads when the observations' has()/features are thread-safe.
 #pragma once
 
 #include <avln/graph/observations.hpp>
@@ -17,6 +20,8 @@ class ObservationFeatures final : public ObservationSource {
   explicit ObservationFeatures(const graph::Observations& observations,
                                int angle_size = graph::kAngleFeatureSize)
       : observations_(&observations), angle_size_(angle_size) {}
+  ObservationFeatures(const graph::Observations&& observations,
+                      int angle_size = graph::kAngleFeatureSize) = delete;
 
   int feature_size() const override { return static_cast<int>(observations_->dim()) + angle_size_; }
   bool has(const graph::Scan& scan, graph::VertexId viewpoint) const override {

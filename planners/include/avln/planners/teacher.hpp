@@ -3,11 +3,16 @@
 // Usage: avln::planners::Teacher teacher(scans.scan(name), scans.paths(name));
 //        std::size_t k = teacher.candidate_index(avln::graph::panorama_candidates(scan, u, view), u, goal);
 //        auto a = teacher.mp_action(sim, state, goal);  // (index, heading, elevation), (0,0,0) = stop
+//        state = teacher.mp_walk(sim, state, goal, trajectory);  // every primitive up to the goal
+//
+// A Teacher refers to its scan and shortest paths (they must outlive it; temporaries are refused) and
+// changes nothing after construction: its const member functions may be called from several threads.
 #pragma once
 
 #include <avln/graph/discrete_motion.hpp>
 #include <avln/graph/panorama.hpp>
 #include <avln/graph/shortest_paths.hpp>
+#include <avln/graph/trajectory.hpp>
 #include <span>
 
 namespace avln::planners {
@@ -26,6 +31,9 @@ class Teacher {
  public:
   // Both must outlive the teacher; `paths` must be the shortest paths of `scan`.
   Teacher(const graph::Scan& scan, const graph::ShortestPaths& paths);
+  Teacher(const graph::Scan&&, const graph::ShortestPaths&) = delete;
+  Teacher(const graph::Scan&, const graph::ShortestPaths&&) = delete;
+  Teacher(const graph::Scan&&, const graph::ShortestPaths&&) = delete;
 
   // Second viewpoint of the shortest path from -> goal, goal itself when from == goal.
   // Throws planners::Error when the goal is unreachable or an index is out of range.
@@ -39,6 +47,12 @@ class Teacher {
   // way while it is not navigable; (0,0,0) at the goal.
   MotionAction mp_action(const graph::DiscreteMotion& sim, const graph::SimState& state,
                          graph::VertexId goal) const;
+  // MP's shortest-path agent from `state` to `goal`: mp_action primitives applied with
+  // sim.make_action until it says stop, each appended to `trajectory`; returns the state at the goal.
+  // Throws planners::Error when the goal is unreachable, or naming both viewpoints when it is not
+  // reached within 10 x (viewpoints + 1) primitives (6 turns, 2 tilts and a move per hop at most).
+  graph::SimState mp_walk(const graph::DiscreteMotion& sim, graph::SimState state, graph::VertexId goal,
+                          graph::Trajectory& trajectory) const;
 
   const graph::Scan& scan() const noexcept { return *scan_; }
 
