@@ -4,12 +4,18 @@
 #include <rapidcheck/gtest.h>
 
 #include <avln/graph/discrete_motion.hpp>
+#include <avln/graph/object_observations.hpp>
 #include <avln/graph/panorama.hpp>
 #include <avln/planners/error.hpp>
+#include <avln/planners/observation_features.hpp>
 #include <avln/planners/teacher.hpp>
+#include <avln/planners/trajectory_entry.hpp>
 #include <cmath>
+#include <random>
+#include <type_traits>
 
 #include "../graph/motion_synthetic.hpp"
+#include "synthetic_scans.hpp"
 #include "test_data.hpp"
 
 namespace {
@@ -28,9 +34,9 @@ SimState envdrop_move(const DiscreteMotion& sim, SimState s, const avln::graph::
   return sim.make_action(s, c.nav_index, 0, 0);
 }
 
-RC_GTEST_PROP(Teacher, EnvDropRolloutFollowsShortestPath, ()) {
-  if (avln::test::data_dir().empty()) RC_SUCCEED("real data not found (AVLN_DATA)");
-  const auto& scans = avln::test::real_scans();
+// From a random node to a random reachable goal, EnvDrop's moves through the teacher's candidates
+// visit the shortest path.
+void check_envdrop_rollout(const avln::graph::ScanSet& scans) {
   const std::size_t k = *rc::gen::inRange<std::size_t>(0, scans.size());
   const auto& scan = scans.scan_at(k);
   const auto& paths = scans.paths_at(k);
@@ -53,6 +59,61 @@ RC_GTEST_PROP(Teacher, EnvDropRolloutFollowsShortestPath, ()) {
     visited.push_back(s.viewpoint);
   }
   RC_ASSERT(visited == paths.path(start, goal));
+}
+
+RC_GTEST_PROP(Teacher, EnvDropRolloutFollowsShortestPath, ()) {
+  if (avln::test::data_dir().empty()) RC_SUCCEED("real data not found (AVLN_DATA)");
+  check_envdrop_rollout(avln::test::real_scans());
+}
+
+RC_GTEST_PROP(TeacherSynthetic, EnvDropRolloutFollowsShortestPath, ()) {
+  check_envdrop_rollout(avln::test::synthetic_scans().scans);
+}
+
+static_assert(!std::is_constructible_v<Teacher, avln::graph::Scan&&, const avln::graph::ShortestPaths&>);
+static_assert(!std::is_constructible_v<Teacher, const avln::graph::Scan&, avln::graph::ShortestPaths&&>);
+static_assert(std::is_constructible_v<Teacher, const avln::graph::Scan&, const avln::graph::ShortestPaths&>);
+static_assert(
+    !std::is_constructible_v<avln::planners::ObservationFeatures, avln::graph::ObjectObservations&&>);
+
+TEST(TeacherSynthetic, MpWalkRecordsEveryPrimitiveAlongTheShortestPath) {
+  const auto& scans = avln::test::synthetic_scans().scans;
+  std::mt19937_64 rng(17);
+  int walks = 0;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    const auto& scan = scans.scan_at(i);
+    const auto& paths = scans.paths_at(i);
+    const Teacher teacher(scan, paths);
+    const DiscreteMotion sim(scan);
+    for (int k = 0; k < 30; ++k) {
+      const auto start = static_cast<VertexId>(rng() % scan.size());
+      const auto goal = static_cast<VertexId>(rng() % scan.size());
+      if (!scan.is_node(start) || !std::isfinite(paths.distance(start, goal))) continue;
+      const SimState first =
+          sim.new_episode(start, static_cast<double>(rng() % 12) * avln::graph::kHeadingStep, 0);
+      avln::graph::Trajectory t{avln::planners::trajectory_entry(scan, first)};
+      const SimState last = teacher.mp_walk(sim, first, goal, t);
+      EXPECT_EQ(last.viewpoint, goal);
+      EXPECT_EQ(t.back(), avln::planners::trajectory_entry(scan, last));
+      std::vector<VertexId> visited;
+      for (const auto& e : t) visited.push_back(scan.index(e.viewpoint));
+      EXPECT_EQ(avln::graph::without_consecutive_repeats(visited), paths.path(start, goal));
+      ++walks;
+    }
+  }
+  EXPECT_GT(walks, 50);
+}
+
+TEST(TeacherErrors, MpWalkToAnUnreachableGoal) {
+  const auto scan =
+      avln::test::synthetic_scan({{0, 0, 0}, {0, 1, 0}, {5, 5, 0}, {6, 5, 0}}, {{0, 1}, {2, 3}});
+  const avln::graph::ShortestPaths paths(scan);
+  const DiscreteMotion sim(scan);
+  avln::graph::Trajectory t;
+  EXPECT_EQ(avln::test::error_of<avln::planners::Error>(
+                [&] { Teacher(scan, paths).mp_walk(sim, sim.new_episode(0, 0, 0), 3, t); }),
+            "synthetic: viewpoint vp0 -> vp3: goal unreachable");
+  EXPECT_TRUE(t.empty());
 }
 
 TEST(Teacher, NextHopAndStop) {
