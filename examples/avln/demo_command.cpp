@@ -86,7 +86,7 @@ void run_demo(const DemoOptions& o) {
     for (const auto kind :
          {planners::BaselineKind::stop, planners::BaselineKind::shortest, planners::BaselineKind::random}) {
       const auto results = planners::run_baseline(kind, scans, dataset.episodes(), o.seed);
-      const std::string name(planners::to_string(kind));
+      const std::string name(avln::enum_name(kind));
       evaluation::write_results(out / "results" / (name + "_" + split + ".json"), results);
       rows.push_back({name, split, evaluator.evaluate(results, file.string()).summary});
     }
