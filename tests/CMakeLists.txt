@@ -34,7 +34,7 @@ endfunction()
 avln_add_test_suite(graph avln::synthetic)
 # The float16 conversion is private to avln::graph (graph/src/features/float16.hpp).
 target_include_directories(graph_tests PRIVATE ${PROJECT_SOURCE_DIR}/graph/src)
-avln_add_test_suite(evaluation avln::evaluation)
+avln_add_test_suite(evaluation avln::evaluation avln::synthetic)
 avln_add_test_suite(planners avln::planners avln::evaluation avln::synthetic)
 avln_add_test_suite(continuous avln::continuous)
 avln_add_test_suite(examples avln::synthetic)
