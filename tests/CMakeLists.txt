@@ -48,6 +48,16 @@ add_test(NAME install.consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)
+# The installed avln and avln-learn, run from the install tree.
+if(TARGET avln-learn)
+  set(avln_with_learn ON)
+else()
+  set(avln_with_learn OFF)
+endif()
+add_test(NAME install.cli
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWITH_LEARN=${avln_with_learn}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/install_cli_test.cmake)
+set_tests_properties(install.cli PROPERTIES LABELS install TIMEOUT 300)
 if(TARGET examples_tests)
   add_dependencies(examples_tests avln)
   if(TARGET avln::policy)

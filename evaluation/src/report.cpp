@@ -19,18 +19,30 @@ std::string per_item_to_json(const std::vector<EpisodeMetrics>& episodes) {
   return w.take();
 }
 
+namespace {
+
+constexpr SummaryField kSummaryFields[] = {
+    {"success_rate", "success rate (SR)", &Summary::success_rate},
+    {"oracle_success_rate", "oracle success rate (OSR)", &Summary::oracle_success_rate},
+    {"nav_error", "navigation error (NE, m)", &Summary::nav_error},
+    {"oracle_error", "oracle error (m)", &Summary::oracle_error},
+    {"length", "trajectory length (TL, m)", &Summary::length},
+    {"steps", "steps", &Summary::steps},
+    {"spl", "SPL", &Summary::spl},
+    {"ndtw", "nDTW", &Summary::ndtw},
+    {"sdtw", "SDTW", &Summary::sdtw},
+    {"cls", "CLS", &Summary::cls},
+    {"shortest_path_length_mean", "shortest path length (m)", &Summary::shortest_path_length_mean},
+};
+
+}  // namespace
+
+std::span<const SummaryField> summary_fields() { return kSummaryFields; }
+
 std::vector<std::pair<std::string_view, double>> summary_means(const Summary& s) {
-  return {{"success_rate", s.success_rate},
-          {"oracle_success_rate", s.oracle_success_rate},
-          {"nav_error", s.nav_error},
-          {"oracle_error", s.oracle_error},
-          {"length", s.length},
-          {"steps", s.steps},
-          {"spl", s.spl},
-          {"ndtw", s.ndtw},
-          {"sdtw", s.sdtw},
-          {"cls", s.cls},
-          {"shortest_path_length_mean", s.shortest_path_length_mean}};
+  std::vector<std::pair<std::string_view, double>> means;
+  for (const auto& field : summary_fields()) means.emplace_back(field.name, s.*field.value);
+  return means;
 }
 
 std::string summary_to_json(const Summary& s) {

@@ -1,16 +1,24 @@
-file(GLOB avln_cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-# The learned-policy commands (train, run) need libtorch.
-set(avln_policy_sources train_command.cpp run_command.cpp follower_data.cpp)
-if(NOT TARGET avln::policy)
-  foreach(source IN LISTS avln_policy_sources)
-    list(REMOVE_ITEM avln_cli_sources "${CMAKE_CURRENT_SOURCE_DIR}/${source}")
-  endforeach()
-endif()
-add_executable(avln ${avln_cli_sources})
+# Two executables (docs/design-notes.md): avln, which never loads libtorch, and avln-learn, the
+# learned-model commands (train, run, demo) linked with avln::policy. avln hands those commands over
+# to avln-learn, found next to itself (build tree and install tree alike) or in PATH.
+set(avln_libraries avln::graph avln::evaluation avln::planners avln_internal CLI11::CLI11)
+
+add_executable(avln main.cpp learned_commands.cpp graph_command.cpp routes_command.cpp baseline_command.cpp
+                    eval_command.cpp synth_command.cpp observations_command.cpp)
 target_compile_options(avln PRIVATE ${AVLN_WARNINGS})
-target_link_libraries(avln PRIVATE avln::graph avln::evaluation avln::planners avln_internal CLI11::CLI11)
-if(TARGET avln::policy)
-  target_link_libraries(avln PRIVATE avln::policy)
-  target_compile_definitions(avln PRIVATE AVLN_WITH_POLICY)
-endif()
+target_link_libraries(avln PRIVATE ${avln_libraries})
 install(TARGETS avln RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(TARGET avln::policy)
+  add_executable(avln-learn learn_main.cpp learned_commands.cpp train_command.cpp run_command.cpp
+                            follower_data.cpp demo_command.cpp)
+  target_compile_options(avln-learn PRIVATE ${AVLN_WARNINGS})
+  target_link_libraries(avln-learn PRIVATE ${avln_libraries} avln::policy)
+  target_compile_definitions(avln-learn PRIVATE AVLN_WITH_POLICY)
+  target_compile_definitions(avln PRIVATE AVLN_WITH_LEARN_EXECUTABLE)
+  add_dependencies(avln avln-learn)
+  install(TARGETS avln-learn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+else()
+  # Without libtorch the demo runs inside avln, baselines only.
+  target_sources(avln PRIVATE demo_command.cpp)
+endif()

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "input_folder.hpp"
 
 namespace avln::cli {
 namespace {
@@ -21,6 +22,7 @@ struct BaselineOptions {
 
 void run_baseline_command(const BaselineOptions& o) {
   const auto kind = planners::parse_baseline_kind(o.agent);
+  require_folder(o.connectivity, "--connectivity");
   const auto dataset = graph::Dataset::load(o.episodes);
   const auto scans = graph::ScanSet::load(o.connectivity, dataset.scans());
   dataset.validate(scans);

@@ -12,6 +12,8 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "input_folder.hpp"
+#include "learned_commands.hpp"
 #ifdef AVLN_WITH_POLICY
 #include "follower_jobs.hpp"
 #endif
@@ -74,6 +76,7 @@ void run_demo(const DemoOptions& o) {
     std::printf("generated the default synthetic world (seed %llu) in %s\n",
                 static_cast<unsigned long long>(graph::SyntheticWorldOptions{}.seed), world.string().c_str());
   }
+  if (!o.world.empty()) require_folder(o.world, "--world");
   const auto scans = graph::ScanSet::load(world / "connectivity");
   print_world(scans);
   std::vector<evaluation::ComparisonRow> rows;
@@ -93,6 +96,9 @@ void run_demo(const DemoOptions& o) {
   }
 #ifdef AVLN_WITH_POLICY
   if (o.follower_iterations > 0) train_and_run_follower(o, world, rows);
+#else
+  if (o.follower_iterations > 0)
+    std::printf("the follower is not built (this build has no libtorch): baselines only\n");
 #endif
   std::fputs(evaluation::comparison_table(rows).c_str(), stdout);
   std::printf("results in %s\n", (out / "results").string().c_str());
@@ -102,8 +108,7 @@ void run_demo(const DemoOptions& o) {
 
 void add_demo_command(CLI::App& app) {
   auto options = std::make_shared<DemoOptions>();
-  auto* cmd =
-      app.add_subcommand("demo", "main job: baselines and evaluation on the embedded synthetic world");
+  auto* cmd = add_learned_subcommand(app, "demo");
   cmd->add_option("--out", options->out, "output folder (world, results)");
   cmd->add_option("--world", options->world, "use this world folder (connectivity/, R2R/R2R_*.json) instead");
   cmd->add_option("--seed", options->seed, "seed of the random agent and of the follower's training");

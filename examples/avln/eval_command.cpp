@@ -1,5 +1,4 @@
 // `avln eval`: the official R2R evaluation (MP or EnvDrop id rules) of a results file, with nDTW/SDTW/CLS.
-#include <avln/detail/json.hpp>
 #include <avln/evaluation/error.hpp>
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/evaluation/report.hpp>
@@ -11,6 +10,7 @@
 #include <unordered_set>
 
 #include "commands.hpp"
+#include "input_folder.hpp"
 
 namespace avln::cli {
 namespace {
@@ -26,37 +26,11 @@ struct EvalOptions {
   bool json = false;
 };
 
-void print_json(const evaluation::Summary& s) {
-  detail::JsonWriter w;
-  w.raw("{").key("success_rate").num(s.success_rate);
-  w.raw(", ").key("oracle_success_rate").num(s.oracle_success_rate);
-  w.raw(", ").key("nav_error").num(s.nav_error);
-  w.raw(", ").key("oracle_error").num(s.oracle_error);
-  w.raw(", ").key("length").num(s.length);
-  w.raw(", ").key("steps").num(s.steps);
-  w.raw(", ").key("spl").num(s.spl);
-  w.raw(", ").key("ndtw").num(s.ndtw);
-  w.raw(", ").key("sdtw").num(s.sdtw);
-  w.raw(", ").key("cls").num(s.cls);
-  w.raw(", ").key("num_scored").num(s.num_scored).raw("}\n");
-  std::fputs(w.out().c_str(), stdout);
-}
-
 void print_table(const evaluation::Summary& s, const EvalOptions& o) {
   std::printf("%s: %zu episodes scored (%s rules%s)\n", o.results.c_str(), s.num_scored, o.variant.c_str(),
               o.no_dedupe ? ", nDTW/CLS without de-duplication" : "");
-  const std::pair<const char*, double> rows[] = {{"success rate (SR)", s.success_rate},
-                                                 {"oracle success rate (OSR)", s.oracle_success_rate},
-                                                 {"navigation error (NE, m)", s.nav_error},
-                                                 {"oracle error (m)", s.oracle_error},
-                                                 {"trajectory length (TL, m)", s.length},
-                                                 {"steps", s.steps},
-                                                 {"SPL", s.spl},
-                                                 {"nDTW", s.ndtw},
-                                                 {"SDTW", s.sdtw},
-                                                 {"CLS", s.cls},
-                                                 {"shortest path length (m)", s.shortest_path_length_mean}};
-  for (const auto& [name, value] : rows) std::printf("  %-28s %10.6f\n", name, value);
+  for (const auto& field : evaluation::summary_fields())
+    std::printf("  %-28s %10.6f\n", std::string(field.label).c_str(), s.*field.value);
 }
 
 void run_eval(EvalOptions o) {
@@ -66,6 +40,7 @@ void run_eval(EvalOptions o) {
     o.episodes.pop_back();
   }
   if (o.results.empty()) throw evaluation::Error("", "RESULTS", "missing the results file argument");
+  require_folder(o.connectivity, "--connectivity");
   std::vector<graph::Episode> episodes;
   std::vector<std::string> scan_names;
   std::unordered_set<std::string> seen;
@@ -85,7 +60,7 @@ void run_eval(EvalOptions o) {
   for (const auto& warning : out.warnings) std::fprintf(stderr, "avln: warning: %s\n", warning.c_str());
   if (!o.per_item.empty()) evaluation::write_per_item(o.per_item, out.episodes);
   if (o.json) {
-    print_json(out.summary);
+    std::printf("%s\n", evaluation::summary_to_json(out.summary).c_str());
   } else {
     print_table(out.summary, o);
   }
@@ -109,7 +84,8 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--per-item", options->per_item, "write per-episode metrics (JSON list, .gz ok)");
   cmd->add_flag("--no-dedupe", options->no_dedupe, "nDTW/CLS on every trajectory entry, repeats included");
   cmd->add_flag("--allow-jumps", options->allow_jumps, "charge a non-adjacent move its geodesic length");
-  cmd->add_flag("--json", options->json, "print one JSON object instead of the table");
+  cmd->add_flag("--json", options->json,
+                "print the summary as JSON (the metrics-file object) instead of the table");
   cmd->callback([options] { run_eval(*options); });
 }
 

@@ -35,7 +35,7 @@ struct RunCliOptions {
   std::size_t batch = 64;
   int threads = 1;
   int max_steps = 35;
-  std::string variant = "mp";
+  std::string variant = "auto";  // or "mp" / "envdrop": the evaluation id rules of the summary
 };
 
 // Trains into o.out, printing progress; throws avln::Error on bad input.

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "input_folder.hpp"
 
 namespace avln::cli {
 namespace {
@@ -69,6 +70,7 @@ void print_table(const std::vector<graph::GraphStats>& rows, const graph::GraphS
 }
 
 void run_graph_stats(const GraphStatsOptions& o) {
+  require_folder(o.connectivity, "--connectivity");
   const auto scans = graph::ScanSet::load(o.connectivity, o.scans);
   std::vector<graph::GraphStats> rows;
   for (std::size_t i = 0; i < scans.size(); ++i)

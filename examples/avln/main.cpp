@@ -1,32 +1,29 @@
-// avln: graph statistics, evaluation, baseline agents, synthetic worlds, route sampling.
+// avln: graph statistics, evaluation, baseline agents, synthetic worlds, route sampling; the learned
+// commands (train, run, demo) are handed over to avln-learn, so that avln itself never loads libtorch.
 // Usage: avln --help
-#include <avln/graph/error.hpp>
-#include <cstdio>
-#include <exception>
-
 #include "commands.hpp"
+#include "learned_commands.hpp"
+#include "run_command_line.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"avln: vision-language navigation on navigation graphs"};
+  CLI::App app{"avln: vision-language navigation on navigation graphs", "avln"};
   app.require_subcommand(1);
   avln::cli::add_graph_command(app);
   avln::cli::add_routes_command(app);
   avln::cli::add_baseline_command(app);
-#ifdef AVLN_WITH_POLICY
-  avln::cli::add_train_command(app);
-  avln::cli::add_run_command(app);
-#endif
-  avln::cli::add_demo_command(app);
   avln::cli::add_eval_command(app);
   avln::cli::add_synth_command(app);
   avln::cli::add_observations_command(app);
-  try {
+#ifdef AVLN_WITH_LEARN_EXECUTABLE
+  avln::cli::list_learned_commands(app);
+#else
+  avln::cli::add_demo_command(app);
+  avln::cli::add_unbuilt_learned_commands(app);
+#endif
+  return avln::cli::run_command_line(app, [&] {
+#ifdef AVLN_WITH_LEARN_EXECUTABLE
+    avln::cli::hand_over_learned_command(argc, argv);
+#endif
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "avln: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  });
 }

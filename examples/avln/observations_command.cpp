@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "input_folder.hpp"
 
 namespace avln::cli {
 namespace {
@@ -54,6 +55,7 @@ struct ObjectsOptions {
 };
 
 void run_objects(const ObjectsOptions& o) {
+  require_folder(o.connectivity, "--connectivity");
   const auto scans = graph::ScanSet::load(o.connectivity);
   graph::ObjectEncoding encoding;
   encoding.min_count = o.min_count;

@@ -12,10 +12,12 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "commands.hpp"
+#include "input_folder.hpp"
 
 namespace avln::cli {
 namespace {
@@ -31,7 +33,7 @@ struct SampleOptions {
   std::vector<std::string> exclude;
   std::vector<std::string> match;
   bool no_match = false;
-  long long count = -1;
+  std::optional<long long> count;  // every candidate when not given
   std::uint64_t seed = 0;
   long long first_path_id = 0;
   planners::RouteBounds bounds;
@@ -55,6 +57,10 @@ std::vector<std::string> resolve_scans(const std::string& spec, const fs::path& 
 
 void run_sample(SampleOptions o) {
   const auto started = std::chrono::steady_clock::now();
+  if (o.count && *o.count <= 0)
+    throw planners::Error("avln routes sample", "--count",
+                          "must be a positive number of routes, got " + std::to_string(*o.count));
+  require_folder(o.connectivity, "--connectivity");
   const fs::path r2r = o.r2r.empty() ? fs::path(o.connectivity).parent_path() / "R2R" : fs::path(o.r2r);
   std::vector<std::string> names;
   if (o.preset == "augment") {
@@ -72,7 +78,7 @@ void run_sample(SampleOptions o) {
   planners::RouteExclusions exclusions;
   for (const auto& file : o.exclude) exclusions.add_file(file);
   const auto scans = graph::ScanSet::load(o.connectivity, names);
-  const std::size_t count = o.count < 0 ? planners::kAllRoutes : static_cast<std::size_t>(o.count);
+  const std::size_t count = o.count ? static_cast<std::size_t>(*o.count) : planners::kAllRoutes;
   planners::RouteSamplerOptions options{o.bounds, o.seed, std::nullopt};
   if (!o.match.empty()) {
     const std::vector<fs::path> files(o.match.begin(), o.match.end());
@@ -81,7 +87,7 @@ void run_sample(SampleOptions o) {
   const auto sample = planners::sample_routes(scans, names, count, exclusions, options);
   graph::write_text_file_atomic(o.out, planners::routes_json(scans, sample.routes, o.first_path_id));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (o.count >= 0 && sample.short_of_request())
+  if (o.count && sample.short_of_request())
     std::fprintf(stderr, "avln: warning: %zu routes requested, the scans supply only %zu: wrote them all\n",
                  sample.requested, sample.available);
   std::string matched = o.match.empty() ? "uniform" : "matching";
@@ -136,7 +142,8 @@ void add_routes_command(CLI::App& app) {
   auto* sample = routes->add_subcommand("sample", "sample start/goal shortest-path routes in R2R format");
   sample->add_option("--connectivity", o->connectivity, "connectivity folder")->required();
   sample->add_option("--scans", o->scans, "all, a file of scan names, or an R2R JSON file (its scans)");
-  sample->add_option("--count", o->count, "routes to sample (default: every candidate)");
+  sample->add_option_function<long long>(
+      "--count", [o](long long count) { o->count = count; }, "routes to sample (default: every candidate)");
   sample->add_option("--out", o->out, "output R2R JSON (.gz compresses)")->required();
   sample->add_option("--seed", o->seed, "random seed");
   sample->add_option("--exclude", o->exclude, "R2R files whose (scan, start, goal) are never sampled");

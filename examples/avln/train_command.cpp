@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "follower_data.hpp"
 #include "follower_jobs.hpp"
+#include "learned_commands.hpp"
 
 namespace avln::cli {
 namespace {
@@ -124,7 +125,7 @@ void train_follower(const TrainCliOptions& o) {
 }
 
 void add_train_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("train", "train a learned policy");
+  auto* cmd = add_learned_subcommand(app, "train");
   cmd->require_subcommand(1);
   auto o = std::make_shared<TrainCliOptions>();
   auto* f = cmd->add_subcommand("follower", "the EnvDrop follower: imitation, A2C or their mixture");

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <avln/detail/json.hpp>
+#include <avln/graph/io.hpp>
+#include <cmath>
 
 #include "cli_runner.hpp"
 #include "test_data.hpp"
@@ -20,14 +23,27 @@ std::vector<std::string> eval_args(const std::string& results) {
           (data / "reference" / "val_seen" / results).string()};
 }
 
-TEST(EvalCli, JsonMatchesReferenceAndWarnsOn757_3) {
+TEST(EvalCli, JsonIsTheReferenceMetricsAndWarnsOn757_3) {
   AVLN_REQUIRE_DATA();
   auto args = eval_args("random_agent.json.gz");
   args.push_back("--json");
   const auto r = run_cli(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.out.rfind("{\"success_rate\": 0.16470588235294117, ", 0), 0u) << r.out;
-  EXPECT_NE(r.out.find("\"num_scored\": 1020}"), std::string::npos) << r.out;
+  // The metrics-file object: the reference metrics of the random agent, key by key.
+  const auto reference = avln::test::data_dir() / "reference" / "val_seen" / "metrics_random_mp.json";
+  const std::string expected_text = avln::graph::read_text_file(reference);
+  simdjson::dom::parser parser, expected_parser;
+  const auto printed = avln::detail::object(avln::detail::parse_json(parser, r.out, "stdout"), "stdout", "");
+  const auto expected = avln::detail::object(
+      avln::detail::parse_json(expected_parser, expected_text, reference.string()), reference.string(), "");
+  EXPECT_EQ(printed.size(), expected.size());
+  for (auto [key, value] : expected) {
+    const double want = avln::detail::number(value, reference.string(), std::string(key));
+    EXPECT_NEAR(
+        avln::detail::number(avln::detail::field(printed, key, "stdout", ""), "stdout", std::string(key)),
+        want, 1e-12 * std::abs(want))
+        << key;
+  }
   EXPECT_NE(r.err.find("avln: warning: "), std::string::npos);
   EXPECT_NE(r.err.find("ignored 1 unexpected instr_id(s): 757_3"), std::string::npos) << r.err;
 }

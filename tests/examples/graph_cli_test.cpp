@@ -31,7 +31,7 @@ TEST(GraphCli, StatsTableForChosenScans) {
 TEST(GraphCli, MissingFolderIsOneLineError) {
   const auto r = run_cli({"graph", "stats", "--connectivity", "/nonexistent/folder"});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "avln: error: /nonexistent/folder: not a directory\n");
+  EXPECT_EQ(r.err, "avln: error: /nonexistent/folder: --connectivity: folder not found\n");
 }
 
 TEST(GraphCli, BadConnectivityFileIsOneLineError) {

@@ -5,6 +5,7 @@
 #include <avln/graph/io.hpp>
 
 #include "cli_runner.hpp"
+#include "small_world.hpp"
 #include "test_data.hpp"
 
 namespace {
@@ -64,6 +65,25 @@ TEST(RoutesCli, CountTooLargeWarnsAndWritesWhatExists) {
   EXPECT_NE(r.err.find("avln: warning: 100000 routes requested, the scans supply only"), std::string::npos)
       << r.err;
   EXPECT_GT(records(out), 0u);
+}
+
+TEST(RoutesCli, CountNotPositiveIsOneLineErrorAndWritesNothing) {
+  const auto w = avln::test::small_world();
+  const auto dir = avln::test::temp_dir("routes-cli-count");
+  for (const std::string count : {"-5", "0"}) {
+    const auto out = dir / ("routes" + count + ".json");
+    const auto r = run_cli({"routes", "sample", "--connectivity", (w / "connectivity").string(), "--count",
+                            count, "--out", out.string()});
+    EXPECT_EQ(r.exit_code, 1) << count;
+    EXPECT_EQ(r.err, "avln: error: avln routes sample: --count: must be a positive number of routes, got " +
+                         count + "\n");
+    EXPECT_FALSE(std::filesystem::exists(out)) << count;
+  }
+  const auto out = dir / "routes.json";
+  const auto r = run_cli({"routes", "sample", "--connectivity", (w / "connectivity").string(), "--min-edges",
+                          "1", "--min-length", "0", "--count", "3", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(records(out.string()), 3u);
 }
 
 TEST(RoutesCli, EmptyScanListIsOneLineError) {

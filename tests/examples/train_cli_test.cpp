@@ -1,34 +1,19 @@
 // `avln train follower` and `avln run` on a small synthetic world: a run, its results, refusals.
 #include <gtest/gtest.h>
 
-#include <avln/graph/synthetic_world.hpp>
+#include <algorithm>
 #include <filesystem>
 
 #include "cli_runner.hpp"
+#include "small_world.hpp"
 #include "test_data.hpp"
 
 #ifdef AVLN_TEST_POLICY_COMMANDS
 namespace avln::test {
 namespace {
 
-std::filesystem::path small_world() {
-  static const auto dir = [] {
-    auto d = temp_dir("train_cli_world");
-    graph::SyntheticWorld::generate({.seed = 4,
-                                     .houses = 3,
-                                     .unseen_houses = 1,
-                                     .train_paths_per_house = 4,
-                                     .val_seen_paths_per_house = 1,
-                                     .val_unseen_paths_per_house = 2,
-                                     .test_paths_per_house = 1})
-        .write(d);
-    return d;
-  }();
-  return dir;
-}
-
-std::vector<std::string> train_args(const std::filesystem::path& out, const std::string& seed) {
-  const auto w = small_world();
+std::vector<std::string> train_args(const std::filesystem::path& out, const std::string& seed,
+                                    const std::filesystem::path& w = small_world()) {
   return {"train",
           "follower",
           "--data",
@@ -72,6 +57,33 @@ TEST(TrainCli, TrainsThenRunsTheBestCheckpoint) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(out / "results.json"));
   EXPECT_NE(r.out.find("SR "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(mp rules, 6 scored)"), std::string::npos) << r.out;
+}
+
+TEST(TrainCli, RunScoresOneInstructionPerPathUnderEnvDropRules) {
+  const auto w = small_world(1);
+  const auto out = temp_dir("train_cli_one_instruction");
+  auto args = train_args(out / "run", "1", w);
+  args.insert(args.end(), {"--variant", "envdrop"});
+  ASSERT_EQ(run_cli(args).exit_code, 0);
+  const auto episodes = (w / "R2R" / "R2R_val_unseen.json").string();
+  const auto run = [&](const std::filesystem::path& results, const std::string& variant) {
+    return run_cli({"run", "--checkpoint", (out / "run" / "best.pt").string(), "--data", w.string(),
+                    "--episodes", episodes, "--out", results.string(), "--variant", variant});
+  };
+  const auto r = run(out / "auto.json", "auto");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(envdrop rules, 2 scored)"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out / "auto.json"));
+  // MP's rules asked for explicitly: refused before the run, nothing written.
+  const auto mp = run(out / "mp.json", "mp");
+  EXPECT_EQ(mp.exit_code, 1);
+  EXPECT_EQ(mp.err.rfind("avln: error: " + episodes + ": path_id ", 0), 0u) << mp.err;
+  EXPECT_NE(mp.err.find(": 1 instruction(s), but MP's rules score ids _0.._2 of every path"),
+            std::string::npos)
+      << mp.err;
+  EXPECT_EQ(std::count(mp.err.begin(), mp.err.end(), '\n'), 1);
+  EXPECT_FALSE(std::filesystem::exists(out / "mp.json"));
 }
 
 TEST(TrainCli, AFolderHoldingAnotherRunIsRefused) {

@@ -28,19 +28,30 @@ std::string slurp(const std::filesystem::path& p) {
 
 }  // namespace
 
-CliResult run_cli(const std::vector<std::string>& args) {
+std::filesystem::path cli_program(const std::string& name) {
+  return std::filesystem::path(AVLN_BINARY_DIR) / "examples" / "avln" / name;
+}
+
+CliResult run_process(const std::vector<std::string>& command, const std::vector<std::string>& environment) {
   static std::atomic<int> counter{0};
   const auto dir = temp_dir("cli-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  std::string command = quote(std::string(AVLN_BINARY_DIR) + "/examples/avln/avln");
-  for (const auto& a : args) command += " " + quote(a);
-  command += " > " + quote((dir / "out").string()) + " 2> " + quote((dir / "err").string()) + " < /dev/null";
-  const int status = std::system(command.c_str());
+  std::string line = environment.empty() ? "" : "env";
+  for (const auto& variable : environment) line += " " + quote(variable);
+  for (const auto& a : command) line += (line.empty() ? "" : " ") + quote(a);
+  line += " > " + quote((dir / "out").string()) + " 2> " + quote((dir / "err").string()) + " < /dev/null";
+  const int status = std::system(line.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.out = slurp(dir / "out");
   r.err = slurp(dir / "err");
   std::filesystem::remove_all(dir);
   return r;
+}
+
+CliResult run_cli(const std::vector<std::string>& args, const std::vector<std::string>& environment) {
+  std::vector<std::string> command{cli_program("avln").string()};
+  command.insert(command.end(), args.begin(), args.end());
+  return run_process(command, environment);
 }
 
 }  // namespace avln::test

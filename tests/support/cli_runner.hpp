@@ -1,7 +1,9 @@
-// Runs the avln program for CLI tests and captures its exit code, stdout and stderr.
+// Runs the avln programs (or any program) for CLI tests and captures the exit code, stdout and stderr.
 // Usage: auto r = avln::test::run_cli({"graph", "stats", "--connectivity", dir}); EXPECT_EQ(r.exit_code, 0);
+//        auto l = avln::test::run_process({"ldd", avln::test::cli_program("avln").string()});
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -13,7 +15,13 @@ struct CliResult {
   std::string err;
 };
 
-// Arguments are shell-quoted; the program is the avln binary of this build tree.
-CliResult run_cli(const std::vector<std::string>& args);
+// A program of this build tree's examples/avln folder: "avln" or "avln-learn".
+std::filesystem::path cli_program(const std::string& name);
+// Runs command[0] (a path, or a name looked up in PATH) with the other entries as arguments, each
+// shell-quoted; `environment` entries ("NAME=value") are added to its environment.
+CliResult run_process(const std::vector<std::string>& command,
+                      const std::vector<std::string>& environment = {});
+// The avln program of this build tree with these arguments.
+CliResult run_cli(const std::vector<std::string>& args, const std::vector<std::string>& environment = {});
 
 }  // namespace avln::test

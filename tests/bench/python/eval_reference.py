@@ -5,6 +5,8 @@ r4r/dtw.py and r4r/cls.py with de-duplicated trajectories), timed step by step o
 tests/bench/eval_bench.cpp. Prints the aggregates so they can be compared with metrics_<agent>_mp.json.
 
 Usage: eval_reference.py DATA_DIR [--results reference/val_seen/random_agent.json.gz] [--repeat 3]
+       eval_reference.py DATA_DIR --plain   (once, untimed, as a user runs the evaluator: the
+                                             whole-process peer of `avln eval`)
 """
 import argparse
 import gzip
@@ -117,6 +119,7 @@ def main():
     parser.add_argument('--split', default='R2R/R2R_val_seen.json')
     parser.add_argument('--results', default='reference/val_seen/random_agent.json.gz')
     parser.add_argument('--repeat', type=int, default=3)
+    parser.add_argument('--plain', action='store_true', help='read, set up, score and print once, untimed')
     args = parser.parse_args()
     split_file = os.path.join(args.data_dir, args.split)
     results_file = os.path.join(args.data_dir, args.results)
@@ -126,6 +129,9 @@ def main():
         with opener(results_file, 'rt') as f:
             return json.load(f)
 
+    if args.plain:
+        print(json.dumps(Evaluation(args.data_dir, split_file).score(read_results()), indent=1))
+        return
     results = timed('read results file', read_results, args.repeat)
     with open(split_file) as f:
         scans = sorted({item['scan'] for item in json.load(f)})

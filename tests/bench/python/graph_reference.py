@@ -3,6 +3,9 @@
 and all-pairs Dijkstra, timed step by step; optionally dumps every distance and next hop for avln's tests.
 
 Usage: graph_reference.py CONNECTIVITY_DIR [--dump OUT.bin] [--repeat 3]
+       graph_reference.py CONNECTIVITY_DIR --plain   (once, untimed: read the files, build the graphs,
+                                                      all-pairs lengths; the whole-process peer of
+                                                      `avln graph stats`)
 Dump layout, per scan in scans.txt order: n x n float64 distances then n x n int32 next hops, both in
 connectivity-file index order (inf / -1 where networkx has no entry).
 """
@@ -57,9 +60,16 @@ def main():
     parser.add_argument('connectivity')
     parser.add_argument('--dump')
     parser.add_argument('--repeat', type=int, default=3)
+    parser.add_argument('--plain', action='store_true', help='load and run all-pairs lengths once, untimed')
     args = parser.parse_args()
     with open(os.path.join(args.connectivity, 'scans.txt')) as f:
         scans = [s.strip() for s in f if s.strip()]
+    if args.plain:
+        graphs, _ = load_nav_graphs(args.connectivity, scans)
+        lengths = {s: dict(nx.all_pairs_dijkstra_path_length(G)) for s, G in graphs.items()}
+        print('%d scans, %d nodes, %d distances' % (len(graphs), sum(len(G) for G in graphs.values()),
+                                                    sum(len(row) for d in lengths.values() for row in d.values())))
+        return
     graphs, items = timed('load %d scans + build nx graphs' % len(scans),
                           lambda: load_nav_graphs(args.connectivity, scans), args.repeat)
     lengths = timed('all_pairs_dijkstra_path_length',

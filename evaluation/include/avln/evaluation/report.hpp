@@ -6,6 +6,7 @@
 
 #include <avln/evaluation/evaluator.hpp>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -18,7 +19,15 @@ std::string per_item_to_json(const std::vector<EpisodeMetrics>& episodes);
 // {"num_scored", "success_rate", "oracle_success_rate", "nav_error", "oracle_error", "length", "steps",
 //  "spl", "ndtw", "sdtw", "cls", "shortest_path_length_mean"}.
 std::string summary_to_json(const Summary& summary);
-// The summary's means under their metrics-file names, in file order (every field but num_scored).
+// The one list of a Summary's means (every field but num_scored), in metrics-file order: the name in
+// the metrics file and a label for tables (avln eval prints both from it).
+struct SummaryField {
+  std::string_view name;
+  std::string_view label;
+  double Summary::*value;
+};
+std::span<const SummaryField> summary_fields();
+// The summary's means under their metrics-file names, in file order.
 std::vector<std::pair<std::string_view, double>> summary_means(const Summary& summary);
 
 // Atomic writes; a ".gz" path is gzip-compressed.

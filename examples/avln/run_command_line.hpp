@@ -1,0 +1,25 @@
+// What avln and avln-learn share around their commands: a parse error prints CLI11's message, any
+// other failure the one line "avln: error: <file>: <item>: <what>" on stderr and exit status 1.
+// Usage: return avln::cli::run_command_line(app, [&] { app.parse(argc, argv); });
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+namespace avln::cli {
+
+template <class Body>
+int run_command_line(CLI::App& app, Body&& body) {
+  try {
+    body();
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "avln: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace avln::cli
