@@ -4,6 +4,8 @@
 #include <avln/graph/dataset.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/instruction_encoder.hpp>
+#include <avln/policy/observation_spec.hpp>
+#include <avln/policy/runtime.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>
 #include <chrono>
@@ -11,13 +13,12 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "follower_data.hpp"
 #include "follower_jobs.hpp"
 
 namespace avln::cli {
 
 std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
-  policy::Follower::configure_runtime(o.threads);
+  policy::configure_process_runtime(o.threads);
   const std::filesystem::path data = o.data;
   const auto dataset = graph::Dataset::load(o.episodes);
   const auto scans = graph::ScanSet::load(data / "connectivity", dataset.scans());
@@ -28,8 +29,7 @@ std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
   follower = policy::Follower::load(
       o.checkpoint, policy::vocabulary_encoder(
                         vocabulary, static_cast<std::size_t>(follower.config().max_instruction_length)));
-  const auto observations =
-      FollowerObservations::from_spec(data / "BBox", scans, follower.config().observations, o.checkpoint);
+  const auto observations = policy::build_observations(follower.config().observations, data / "BBox", scans);
   if (observations.features->feature_size() != follower.config().feature_size)
     throw policy::Error(o.checkpoint, "observations", "feature size differs from the follower's");
   policy::check_observations(scans, *observations.features, dataset.episodes(), o.episodes);

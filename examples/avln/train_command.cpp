@@ -5,6 +5,8 @@
 #include <avln/graph/dataset.hpp>
 #include <avln/graph/tokenizer.hpp>
 #include <avln/policy/instruction_encoder.hpp>
+#include <avln/policy/observation_spec.hpp>
+#include <avln/policy/runtime.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>
 #include <cstdio>
@@ -13,7 +15,6 @@
 #include <set>
 
 #include "commands.hpp"
-#include "follower_data.hpp"
 #include "follower_jobs.hpp"
 
 namespace avln::cli {
@@ -39,7 +40,7 @@ std::string identity(const TrainCliOptions& o, const policy::FollowerConfig& c,
 }  // namespace
 
 void train_follower(const TrainCliOptions& o) {
-  policy::Follower::configure_runtime(o.threads);
+  policy::configure_process_runtime(o.threads);
   const std::filesystem::path data = o.data;
   std::vector<graph::Dataset> train_sets, val_sets;
   std::vector<std::string> names, train_scans;
@@ -62,23 +63,21 @@ void train_follower(const TrainCliOptions& o) {
   }
   auto vocabulary =
       std::make_shared<const graph::Vocabulary>(graph::Vocabulary::build(vocab_sources, o.min_count));
-  const auto observations =
-      FollowerObservations::build(data / "BBox", scans, train_scans, o.object_min_count);
+  const auto spec = policy::ObservationSpec::from_data(data / "BBox", scans, train_scans, o.object_min_count);
+  const auto observations = policy::build_observations(spec, data / "BBox", scans);
 
   policy::FollowerConfig config;
   config.vocabulary = vocabulary->tokens();
   config.feature_size = observations.features->feature_size();
   config.hidden = o.hidden;
   config.word_embedding = o.embedding;
-  config.observations = observations.spec;
+  config.observations = spec;
   policy::TrainOptions t;
   t.batch = o.batch;
   t.seed = o.seed;
-  t.feedback = o.feedback == "teacher"  ? policy::Feedback::teacher
-               : o.feedback == "sample" ? policy::Feedback::sample
-                                        : policy::Feedback::mix;
+  t.feedback = parse_enum<policy::Feedback>(o.feedback).value();  // checked by the option
   t.ml_weight = o.ml_weight;
-  t.reward = o.reward == "envdrop" ? policy::RewardKind::envdrop : policy::RewardKind::paper;
+  t.reward = parse_enum<policy::RewardKind>(o.reward).value();
   t.learning_rate = o.lr;
   t.max_steps = o.max_steps;
 
@@ -141,7 +140,7 @@ void add_train_command(CLI::App& app) {
       ->check(CLI::IsMember({"teacher", "sample", "mix"}));
   f->add_option("--ml-weight", o->ml_weight, "imitation weight in mix");
   f->add_option("--reward", o->reward, "paper | envdrop")->check(CLI::IsMember({"paper", "envdrop"}));
-  f->add_option("--lr", o->lr, "Adam learning rate");
+  f->add_option("--lr", o->lr, "Adam learning rate (default 1e-3, policy::kDefaultLearningRate)");
   f->add_option("--val-every", o->val_every, "iterations between validations")->check(CLI::PositiveNumber);
   f->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
   f->add_option("--hidden", o->hidden, "decoder hidden size (even)");

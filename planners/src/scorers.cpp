@@ -1,15 +1,45 @@
 #include <avln/planners/error.hpp>
 #include <avln/planners/scorer.hpp>
+#include <string>
 
 namespace avln::planners {
+namespace {
+
+void check_slots(std::span<const StepObservation> observations, std::size_t slots) {
+  for (const auto& obs : observations)
+    if (obs.slot >= slots)
+      throw Error("scorer", "slot " + std::to_string(obs.slot),
+                  "beyond the " + std::to_string(slots) + " slots of the batch");
+}
+
+// FNV-1a 64 of the text, mixed with the seed (splitmix64 finaliser).
+std::uint64_t episode_seed(std::uint64_t seed, const std::string& instr_id) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : instr_id) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+  std::uint64_t z = h + seed * 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+void Scorer::check_parents(std::span<const std::size_t> parents, std::size_t slots) {
+  for (const auto p : parents)
+    if (p >= slots)
+      throw Error("scorer", "parent " + std::to_string(p),
+                  "not one of the " + std::to_string(slots) + " current slots");
+}
 
 void TeacherScorer::begin(std::span<const graph::Episode> episodes) {
   for (const auto& episode : episodes)
     if (!episode.has_goal())
-      throw Error(episode.instr_id, "goal", "the teacher scorer needs an episode with a goal");
+      throw Error("", "instr_id " + episode.instr_id, "the teacher scorer needs an episode with a goal");
+  slots_ = episodes.size();
 }
 
 void TeacherScorer::score(std::span<const StepObservation> observations, std::vector<Logits>& logits) {
+  check_slots(observations, slots_);
   logits.resize(observations.size());
   for (std::size_t j = 0; j < observations.size(); ++j) {
     const auto& obs = observations[j];
@@ -18,18 +48,44 @@ void TeacherScorer::score(std::span<const StepObservation> observations, std::ve
   }
 }
 
+void TeacherScorer::reorder(std::span<const std::size_t> parents) {
+  check_parents(parents, slots_);
+  slots_ = parents.size();
+}
+
 void UniformScorer::score(std::span<const StepObservation> observations, std::vector<Logits>& logits) {
+  check_slots(observations, slots_);
   logits.resize(observations.size());
   for (std::size_t j = 0; j < observations.size(); ++j)
     logits[j] = Logits::Zero(observations[j].stop_action() + 1);
 }
 
+void UniformScorer::reorder(std::span<const std::size_t> parents) {
+  check_parents(parents, slots_);
+  slots_ = parents.size();
+}
+
+void RandomScorer::begin(std::span<const graph::Episode> episodes) {
+  rngs_.clear();
+  for (const auto& episode : episodes) rngs_.emplace_back(episode_seed(seed_, episode.instr_id));
+}
+
 void RandomScorer::score(std::span<const StepObservation> observations, std::vector<Logits>& logits) {
+  check_slots(observations, rngs_.size());
   logits.resize(observations.size());
   for (std::size_t j = 0; j < observations.size(); ++j) {
+    auto& rng = rngs_[observations[j].slot];
     logits[j].resize(observations[j].stop_action() + 1);
-    for (auto& x : logits[j]) x = static_cast<float>(uniform01(rng_));
+    for (auto& x : logits[j]) x = static_cast<float>(uniform01(rng));
   }
+}
+
+void RandomScorer::reorder(std::span<const std::size_t> parents) {
+  check_parents(parents, rngs_.size());
+  std::vector<std::mt19937_64> next;
+  next.reserve(parents.size());
+  for (const auto p : parents) next.push_back(rngs_[p]);
+  rngs_ = std::move(next);
 }
 
 }  // namespace avln::planners

@@ -1,292 +1,91 @@
-// The follower's libtorch side in one translation unit (the only one of avln that includes
-// <torch/torch.h>): the modules (encoder, attention decoder step, critic), Follower, its checkpoints,
-// and FollowerTrainer (imitation, A2C, their mixture, resumable checkpoints). One unit keeps the torch
-// types out of every header and costs one torch compile instead of two.
-#include <malloc.h>
-#include <torch/torch.h>
-
+// The follower scorer: its network, batch state, fork/reorder, and its checkpoint.
 #include <avln/detail/json.hpp>
-#include <avln/graph/io.hpp>
-#include <avln/planners/navigator.hpp>
-#include <avln/planners/seeded_random.hpp>
 #include <avln/policy/error.hpp>
-#include <avln/policy/trainer.hpp>
-#include <cmath>
-#include <sstream>
+#include <avln/policy/follower.hpp>
+#include <cstring>
+#include <limits>
 
-// ---- modules and the state a Follower keeps for one batch ----
-
-namespace avln::policy::detail {
-
-// SoftDotAttention (reference 2.1): scores = M (W_in q); tilde = tanh(W_out [m; q]).
-struct SoftDotAttentionImpl : torch::nn::Module {
-  SoftDotAttentionImpl(int query_size, int context_size);
-  // Returns (tilde, m). `mask` (B x N, true = ignore) may be undefined.
-  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& query, const torch::Tensor& context,
-                                                  const torch::Tensor& mask, bool want_tilde);
-  torch::nn::Linear linear_in{nullptr}, linear_out{nullptr};
-};
-TORCH_MODULE(SoftDotAttention);
-
-struct EncoderImpl : torch::nn::Module {
-  explicit EncoderImpl(const FollowerConfig& c);
-  // tokens B x L (0 = pad), lengths B. Returns ctx (B x L x H, dropped out), h~0, c0.
-  std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> forward(const torch::Tensor& tokens,
-                                                                  const torch::Tensor& lengths);
-  torch::nn::Embedding embedding{nullptr};
-  torch::nn::LSTM lstm{nullptr};
-  torch::nn::Linear encoder2decoder{nullptr};
-  torch::nn::Dropout drop{nullptr};
-};
-TORCH_MODULE(Encoder);
-
-struct DecoderStep {
-  torch::Tensor h;        // LSTM output (critic input)
-  torch::Tensor c;        // cell
-  torch::Tensor h_tilde;  // attention output, the carried hidden state
-  torch::Tensor logits;   // A x C raw candidate scores
-};
-
-struct DecoderImpl : torch::nn::Module {
-  explicit DecoderImpl(const FollowerConfig& c);
-  // action A x angle, panorama A x 36 x F, candidates A x C x F, state (h~, c), ctx A x L x H, mask A x L.
-  DecoderStep forward(const torch::Tensor& action, const torch::Tensor& panorama,
-                      const torch::Tensor& candidates, const torch::Tensor& h_tilde, const torch::Tensor& c,
-                      const torch::Tensor& ctx, const torch::Tensor& lang_mask);
-  torch::Tensor feature_drop(const torch::Tensor& features);
-
-  int visual_size;
-  double feature_dropout;
-  torch::nn::Sequential embedding{nullptr};
-  torch::nn::Dropout drop{nullptr};
-  torch::nn::LSTMCell lstm{nullptr};
-  SoftDotAttention feat_att{nullptr}, lang_att{nullptr};
-  torch::nn::Linear candidate_query{nullptr};
-};
-TORCH_MODULE(Decoder);
-
-struct NetImpl : torch::nn::Module {
-  explicit NetImpl(const FollowerConfig& c);
-  Encoder encoder{nullptr};
-  Decoder decoder{nullptr};
-  torch::nn::Sequential critic{nullptr};
-};
-TORCH_MODULE(Net);
-
-// The angle feature [sin h, cos h, sin e, cos e] repeated size/4 times.
-torch::Tensor angle_features(const std::vector<double>& headings, const std::vector<double>& elevations,
-                             int size);
-
-// Per-step outputs kept while recording (training): for the running slots of that step.
-struct StepRecord {
-  torch::Tensor slots;       // A (int64)
-  torch::Tensor logits;      // A x C, padding = -inf
-  torch::Tensor h;           // A x H
-  std::vector<int> actions;  // K_j + 1 each (number of valid logits)
-};
-
-}  // namespace avln::policy::detail
-
-namespace avln::policy {
-
-struct Follower::Impl {
-  FollowerConfig config;
-  InstructionEncoder encode;
-  detail::Net net{nullptr};
-  bool recording = false;
-  std::vector<detail::StepRecord> records;
-  // Batch state, one row per slot.
-  torch::Tensor ctx, lang_mask, h_tilde, c;
-  std::vector<std::string> instr_ids;
-  // Critic value of h (A x H) -> A.
-  torch::Tensor value(const torch::Tensor& h) { return net->critic->forward(h).squeeze(1); }
-};
-
-}  // namespace avln::policy
-
-namespace avln::policy::detail {
-
-// Archive helpers shared by the follower and the trainer's checkpoints.
-std::string archive_bytes(torch::serialize::OutputArchive& archive);
-// Parses bytes read from `file`; throws policy::Error("<file>", "", "not a checkpoint ...") when corrupt.
-void read_archive(torch::serialize::InputArchive& archive, const std::string& bytes, const std::string& file);
-void write_follower(torch::serialize::OutputArchive& archive, const Follower::Impl& impl);
-// The config and vocabulary stored by write_follower.
-FollowerConfig read_follower_config(torch::serialize::InputArchive& archive, const std::string& file);
-// Copies the stored parameters into `net`, checking every name and shape.
-void read_parameters(torch::serialize::InputArchive& archive, Net& net, const std::string& file);
-std::string read_string(torch::serialize::InputArchive& archive, const std::string& key,
-                        const std::string& file);
-
-}  // namespace avln::policy::detail
-
-// ---- Follower ----
+#include "checkpoint.hpp"
+#include "follower_internal.hpp"
 
 namespace avln::policy {
 namespace detail {
 
-SoftDotAttentionImpl::SoftDotAttentionImpl(int query_size, int context_size) {
-  linear_in = register_module(
-      "linear_in", torch::nn::Linear(torch::nn::LinearOptions(query_size, context_size).bias(false)));
-  linear_out = register_module(
-      "linear_out",
-      torch::nn::Linear(torch::nn::LinearOptions(query_size + context_size, query_size).bias(false)));
-}
-
-std::pair<torch::Tensor, torch::Tensor> SoftDotAttentionImpl::forward(const torch::Tensor& query,
-                                                                      const torch::Tensor& context,
-                                                                      const torch::Tensor& mask,
-                                                                      bool want_tilde) {
-  auto scores = torch::bmm(context, linear_in(query).unsqueeze(2)).squeeze(2);
-  if (mask.defined()) scores = scores.masked_fill(mask, -std::numeric_limits<float>::infinity());
-  const auto alpha = torch::softmax(scores, 1);
-  const auto m = torch::bmm(alpha.unsqueeze(1), context).squeeze(1);
-  if (!want_tilde) return {torch::Tensor(), m};
-  return {torch::tanh(linear_out(torch::cat({m, query}, 1))), m};
-}
-
-EncoderImpl::EncoderImpl(const FollowerConfig& c) {
-  embedding = register_module(
-      "embedding", torch::nn::Embedding(torch::nn::EmbeddingOptions(
-                                            static_cast<std::int64_t>(c.vocabulary.size()), c.word_embedding)
-                                            .padding_idx(0)));
-  lstm = register_module(
-      "lstm",
-      torch::nn::LSTM(
-          torch::nn::LSTMOptions(c.word_embedding, c.hidden / 2).bidirectional(true).batch_first(true)));
-  encoder2decoder = register_module("encoder2decoder", torch::nn::Linear(c.hidden, c.hidden));
-  drop = register_module("drop", torch::nn::Dropout(c.dropout));
-}
-
-std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> EncoderImpl::forward(const torch::Tensor& tokens,
-                                                                             const torch::Tensor& lengths) {
-  const auto embeds = drop(embedding(tokens));
-  auto packed = torch::nn::utils::rnn::pack_padded_sequence(embeds, lengths, /*batch_first=*/true,
-                                                            /*enforce_sorted=*/false);
-  auto [output, state] = lstm->forward_with_packed_input(packed);
-  auto ctx = std::get<0>(
-      torch::nn::utils::rnn::pad_packed_sequence(output, /*batch_first=*/true, 0.0, tokens.size(1)));
-  const auto& cell = std::get<1>(state);                            // 2 x B x H/2: forward, backward
-  auto c0 = torch::cat({cell[1], cell[0]}, 1);                      // backward half first (reference 1.2)
-  auto h0 = torch::tanh(encoder2decoder(std::get<0>(ctx.max(1))));  // max over the padded length
-  return {drop(ctx), h0, c0};
-}
-
-DecoderImpl::DecoderImpl(const FollowerConfig& c)
-    : visual_size(c.feature_size - c.angle_size), feature_dropout(c.feature_dropout) {
-  embedding = register_module(
-      "embedding",
-      torch::nn::Sequential(torch::nn::Linear(c.angle_size, c.action_embedding), torch::nn::Tanh()));
-  drop = register_module("drop", torch::nn::Dropout(c.dropout));
-  lstm = register_module("lstm", torch::nn::LSTMCell(c.action_embedding + c.feature_size, c.hidden));
-  feat_att = register_module("feat_att", SoftDotAttention(c.hidden, c.feature_size));
-  lang_att = register_module("lang_att", SoftDotAttention(c.hidden, c.hidden));
-  candidate_query = register_module(
-      "candidate_query", torch::nn::Linear(torch::nn::LinearOptions(c.hidden, c.feature_size).bias(false)));
-}
-
-torch::Tensor DecoderImpl::feature_drop(const torch::Tensor& features) {
-  if (!is_training() || feature_dropout <= 0) return features;
-  return torch::cat({torch::dropout(features.narrow(2, 0, visual_size), feature_dropout, true),
-                     features.narrow(2, visual_size, features.size(2) - visual_size)},
-                    2);
-}
-
-DecoderStep DecoderImpl::forward(const torch::Tensor& action, const torch::Tensor& panorama,
-                                 const torch::Tensor& candidates, const torch::Tensor& h_tilde,
-                                 const torch::Tensor& c, const torch::Tensor& ctx,
-                                 const torch::Tensor& lang_mask) {
-  const auto e = drop(embedding->forward(action));
-  const auto x = feat_att(drop(h_tilde), feature_drop(panorama), torch::Tensor(), false).second;
-  auto [h, c1] = lstm(torch::cat({e, x}, 1), std::make_tuple(h_tilde, c));  // h~ is the recurrent hidden
-  auto h_tilde1 = lang_att(drop(h), ctx, lang_mask, true).first;
-  const auto q = candidate_query(drop(h_tilde1));
-  auto logits = torch::bmm(feature_drop(candidates), q.unsqueeze(2)).squeeze(2);
-  return {h, c1, h_tilde1, logits};
-}
-
-NetImpl::NetImpl(const FollowerConfig& c) {
-  encoder = register_module("encoder", Encoder(c));
-  decoder = register_module("decoder", Decoder(c));
+FollowerNetImpl::FollowerNetImpl(const FollowerConfig& c) {
+  encoder = register_module("encoder", InstructionEncoderModule(InstructionEncoderOptions{
+                                           .vocabulary_size = static_cast<std::int64_t>(c.vocabulary.size()),
+                                           .word_embedding = c.word_embedding,
+                                           .hidden = c.hidden,
+                                           .dropout = c.dropout}));
+  decoder =
+      register_module("decoder", AttentionDecoder(DecoderOptions{.feature_size = c.feature_size,
+                                                                 .angle_size = c.angle_size,
+                                                                 .action_embedding = c.action_embedding,
+                                                                 .hidden = c.hidden,
+                                                                 .dropout = c.dropout,
+                                                                 .feature_dropout = c.feature_dropout}));
   critic = register_module(
       "critic", torch::nn::Sequential(torch::nn::Linear(c.hidden, c.hidden), torch::nn::ReLU(),
                                       torch::nn::Dropout(c.dropout), torch::nn::Linear(c.hidden, 1)));
 }
 
-torch::Tensor angle_features(const std::vector<double>& headings, const std::vector<double>& elevations,
-                             int size) {
-  const auto n = static_cast<std::int64_t>(headings.size());
-  auto out = torch::empty({n, size});
-  auto a = out.accessor<float, 2>();
-  for (std::int64_t i = 0; i < n; ++i) {
-    const float v[4] = {static_cast<float>(std::sin(headings[i])), static_cast<float>(std::cos(headings[i])),
-                        static_cast<float>(std::sin(elevations[i])),
-                        static_cast<float>(std::cos(elevations[i]))};
-    for (int k = 0; k < size; ++k) a[i][k] = v[k % 4];
-  }
-  return out;
+FollowerNet& FollowerAccess::net(Follower& follower) { return follower.impl_->net; }
+const Follower::Impl& FollowerAccess::impl(const Follower& follower) { return *follower.impl_; }
+void FollowerAccess::attach(Follower& follower, StepRecorder* recorder) {
+  follower.impl_->recorder = recorder;
 }
 
-std::string archive_bytes(torch::serialize::OutputArchive& archive) {
-  std::ostringstream out;
-  archive.save_to(out);
-  return out.str();
+RecordingScope::RecordingScope(Follower& follower, StepRecorder& recorder, bool training)
+    : follower_(follower), recorder_(recorder), was_training_(follower.training()) {
+  recorder_.steps.clear();
+  FollowerAccess::attach(follower_, &recorder_);
+  follower_.set_training(training);
 }
 
-void read_archive(torch::serialize::InputArchive& archive, const std::string& bytes,
-                  const std::string& file) {
-  try {
-    archive.load_from(bytes.data(), bytes.size());
-  } catch (const std::exception&) {
-    throw Error(file, "", "not a readable avln checkpoint (corrupt or truncated)");
-  }
-}
-
-std::string read_string(torch::serialize::InputArchive& archive, const std::string& key,
-                        const std::string& file) {
-  c10::IValue value;
-  if (!archive.try_read(key, value) || !value.isString())
-    throw Error(file, key, "missing from the checkpoint");
-  return value.toStringRef();
-}
-
-void write_follower(torch::serialize::OutputArchive& archive, const Follower::Impl& impl) {
-  archive.write("follower/config", c10::IValue(impl.config.to_json()));
-  std::string words;
-  for (const auto& w : impl.config.vocabulary) words += w + '\n';
-  archive.write("follower/vocabulary", c10::IValue(words));
-  archive.write("follower/observations", c10::IValue(impl.config.observations));
-  for (const auto& p : impl.net->named_parameters()) archive.write("follower/" + p.key(), p.value());
-}
-
-FollowerConfig read_follower_config(torch::serialize::InputArchive& archive, const std::string& file) {
-  const std::string words = read_string(archive, "follower/vocabulary", file);
-  std::vector<std::string> vocabulary;
-  for (std::size_t b = 0, e; b < words.size(); b = e + 1) {
-    e = words.find('\n', b);
-    if (e == std::string::npos) throw Error(file, "follower/vocabulary", "not newline-terminated");
-    vocabulary.push_back(words.substr(b, e - b));
-  }
-  return FollowerConfig::from_json(read_string(archive, "follower/config", file), std::move(vocabulary),
-                                   read_string(archive, "follower/observations", file), file);
-}
-
-void read_parameters(torch::serialize::InputArchive& archive, Net& net, const std::string& file) {
-  torch::NoGradGuard no_grad;
-  for (auto& p : net->named_parameters()) {
-    torch::Tensor stored;
-    const std::string key = "follower/" + p.key();
-    if (!archive.try_read(key, stored))
-      throw Error(file, "parameter " + p.key(), "missing from the checkpoint");
-    if (stored.sizes() != p.value().sizes())
-      throw Error(
-          file, "parameter " + p.key(),
-          "shape " + c10::str(stored.sizes()) + " does not match the model's " + c10::str(p.value().sizes()));
-    p.value().copy_(stored);
-  }
+RecordingScope::~RecordingScope() {
+  FollowerAccess::attach(follower_, nullptr);
+  recorder_.steps.clear();
+  follower_.set_training(was_training_);
 }
 
 }  // namespace detail
+
+namespace {
+
+constexpr const char* kKind = "follower";
+
+std::size_t visual_size(const ObservationSpec& s) {
+  return s.hash_dims > 0 ? s.hash_dims : s.vocabulary.size();
+}
+
+void check_config(const FollowerConfig& c, const std::string& source = "") {
+  auto bad = [&source](const std::string& item, const std::string& message) {
+    throw Error(source, "follower " + item, message);
+  };
+  if (c.vocabulary.size() < 4) bad("vocabulary", "needs at least <PAD>, <UNK>, <EOS> and one word");
+  if (c.angle_size < 4 || c.angle_size % 4 != 0) bad("angle_size", "must be a positive multiple of 4");
+  if (c.feature_size <= c.angle_size)
+    bad("feature_size", "must exceed angle_size (" + std::to_string(c.angle_size) + ")");
+  if (c.observations.angle_size != c.angle_size)
+    bad("observations", "angle size " + std::to_string(c.observations.angle_size) +
+                            " differs from angle_size " + std::to_string(c.angle_size));
+  if (visual_size(c.observations) + static_cast<std::size_t>(c.angle_size) !=
+      static_cast<std::size_t>(c.feature_size))
+    bad("observations", "give " + std::to_string(visual_size(c.observations)) + " visual + " +
+                            std::to_string(c.angle_size) + " angle columns, not feature_size " +
+                            std::to_string(c.feature_size));
+  if (c.hidden < 2 || c.hidden % 2 != 0) bad("hidden", "must be a positive even number");
+  if (c.word_embedding < 1 || c.action_embedding < 1) bad("embedding", "sizes must be positive");
+  if (c.max_instruction_length < 3) bad("max_instruction_length", "must be at least 3");
+  if (!(c.dropout >= 0 && c.dropout < 1) || !(c.feature_dropout >= 0 && c.feature_dropout < 1))
+    bad("dropout", "probabilities must be in [0, 1)");
+}
+
+std::string item_of(const graph::Episode* episode) {
+  return episode ? "instr_id " + episode->instr_id : "episode";
+}
+
+}  // namespace
 
 std::string FollowerConfig::to_json() const {
   avln::detail::JsonWriter w;
@@ -294,17 +93,14 @@ std::string FollowerConfig::to_json() const {
   w.key("feature_size").num(feature_size).raw(",").key("angle_size").num(angle_size).raw(",");
   w.key("word_embedding").num(word_embedding).raw(",").key("hidden").num(hidden).raw(",");
   w.key("action_embedding").num(action_embedding).raw(",").key("dropout").num(dropout).raw(",");
-  w.key("feature_dropout")
-      .num(feature_dropout)
-      .raw(",")
-      .key("max_instruction_length")
-      .num(max_instruction_length);
+  w.key("feature_dropout").num(feature_dropout).raw(",");
+  w.key("max_instruction_length").num(max_instruction_length);
   w.raw("}");
   return w.take();
 }
 
 FollowerConfig FollowerConfig::from_json(const std::string& json, std::vector<std::string> vocabulary,
-                                         std::string observations, const std::string& source) {
+                                         ObservationSpec observations, const std::string& source) {
   simdjson::dom::parser parser;
   const auto obj =
       avln::detail::object<Error>(avln::detail::parse_json<Error>(parser, json, source), source, "config");
@@ -330,40 +126,13 @@ FollowerConfig FollowerConfig::from_json(const std::string& json, std::vector<st
   return c;
 }
 
-namespace {
-
-void check_config(const FollowerConfig& c) {
-  auto bad = [](const std::string& item, const std::string& message) {
-    throw Error("", "follower " + item, message);
-  };
-  if (c.vocabulary.size() < 4) bad("vocabulary", "needs at least <PAD>, <UNK>, <EOS> and one word");
-  if (c.angle_size < 4 || c.angle_size % 4 != 0) bad("angle_size", "must be a positive multiple of 4");
-  if (c.feature_size <= c.angle_size)
-    bad("feature_size", "must exceed angle_size (" + std::to_string(c.angle_size) + ")");
-  if (c.hidden < 2 || c.hidden % 2 != 0) bad("hidden", "must be a positive even number");
-  if (c.word_embedding < 1 || c.action_embedding < 1) bad("embedding", "sizes must be positive");
-  if (c.max_instruction_length < 3) bad("max_instruction_length", "must be at least 3");
-  if (!(c.dropout >= 0 && c.dropout < 1) || !(c.feature_dropout >= 0 && c.feature_dropout < 1))
-    bad("dropout", "probabilities must be in [0, 1)");
-}
-
-}  // namespace
-
 Follower::Follower(FollowerConfig config, InstructionEncoder encode, std::uint64_t seed)
     : impl_(std::make_unique<Impl>()) {
   check_config(config);
   impl_->config = std::move(config);
   impl_->encode = std::move(encode);
-  torch::manual_seed(seed);
-  impl_->net = detail::Net(impl_->config);
+  impl_->net = detail::with_seeded_global_generator(seed, [&] { return detail::FollowerNet(impl_->config); });
   impl_->net->eval();
-}
-
-void Follower::configure_runtime(int threads) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 256 << 20);
-  torch::set_num_threads(std::max(threads, 1));
 }
 
 Follower::~Follower() = default;
@@ -393,11 +162,12 @@ void Follower::begin(std::span<const graph::Episode> episodes) {
       ids.resize(m.config.max_instruction_length);
     std::int64_t length = 0;
     while (length < static_cast<std::int64_t>(ids.size()) && ids[length] != 0) ++length;
-    if (length < 3) throw Error(episode.instr_id, "instruction", "encodes to fewer than 3 tokens");
+    if (length < 3) throw Error("", item_of(&episode), "the instruction encodes to fewer than 3 tokens");
     for (auto id : ids)
       if (id < 0 || id >= vocab)
-        throw Error(episode.instr_id, "token " + std::to_string(id),
-                    "outside the follower's vocabulary of " + std::to_string(vocab) + " tokens");
+        throw Error("", item_of(&episode),
+                    "token " + std::to_string(id) + " outside the follower's vocabulary of " +
+                        std::to_string(vocab) + " tokens");
     width = std::max(width, length);
     lengths.push_back(length);
     encoded.push_back(std::move(ids));
@@ -407,10 +177,10 @@ void Follower::begin(std::span<const graph::Episode> episodes) {
   auto t = tokens.accessor<std::int64_t, 2>();
   for (std::size_t i = 0; i < encoded.size(); ++i)
     for (std::int64_t k = 0; k < lengths[i]; ++k) t[static_cast<std::int64_t>(i)][k] = encoded[i][k];
-  const torch::AutoGradMode grad_mode(m.recording);
+  const torch::AutoGradMode grad_mode(m.recorder && m.recorder->keep_graph);
   std::tie(m.ctx, m.h_tilde, m.c) = m.net->encoder(tokens, torch::tensor(lengths, torch::kLong));
   m.lang_mask = tokens.eq(0);
-  m.records.clear();
+  if (m.recorder) m.recorder->steps.clear();
 }
 
 void Follower::score(std::span<const planners::StepObservation> observations,
@@ -422,14 +192,18 @@ void Follower::score(std::span<const planners::StepObservation> observations,
   std::vector<std::int64_t> slots;
   std::vector<double> headings, elevations;
   for (const auto& obs : observations) {
+    if (obs.slot >= m.instr_ids.size())
+      throw Error("", "slot " + std::to_string(obs.slot),
+                  "beyond the " + std::to_string(m.instr_ids.size()) + " slots of the batch");
     if (obs.panorama.rows() != graph::kViewCount || obs.panorama.cols() != f ||
         obs.candidate_features.cols() != f || obs.candidate_features.rows() != obs.stop_action() + 1)
-      throw Error(
-          obs.episode ? obs.episode->instr_id : "", "observation " + obs.scan->viewpoint_id(obs.viewpoint),
-          "features of shape " + std::to_string(obs.panorama.rows()) + "x" +
-              std::to_string(obs.panorama.cols()) + " and " + std::to_string(obs.candidate_features.rows()) +
-              "x" + std::to_string(obs.candidate_features.cols()) + ", the follower expects 36x" +
-              std::to_string(f) + " and " + std::to_string(obs.stop_action() + 1) + "x" + std::to_string(f));
+      throw Error("", item_of(obs.episode),
+                  "observation " + obs.scan->viewpoint_id(obs.viewpoint) + ": features of shape " +
+                      std::to_string(obs.panorama.rows()) + "x" + std::to_string(obs.panorama.cols()) +
+                      " and " + std::to_string(obs.candidate_features.rows()) + "x" +
+                      std::to_string(obs.candidate_features.cols()) + ", the follower expects 36x" +
+                      std::to_string(f) + " and " + std::to_string(obs.stop_action() + 1) + "x" +
+                      std::to_string(f));
     width = std::max<std::int64_t>(width, obs.stop_action() + 1);
     slots.push_back(static_cast<std::int64_t>(obs.slot));
     headings.push_back(obs.heading);
@@ -446,7 +220,7 @@ void Follower::score(std::span<const planners::StepObservation> observations,
                 sizeof(float) * (obs.stop_action() + 1) * f);
     for (std::int64_t k = obs.stop_action() + 1; k < width; ++k) pad[j][k] = true;
   }
-  const torch::AutoGradMode grad_mode(m.recording);
+  const torch::AutoGradMode grad_mode(m.recorder && m.recorder->keep_graph);
   const auto index = torch::tensor(slots, torch::kLong);
   const auto step =
       m.net->decoder(detail::angle_features(headings, elevations, m.config.angle_size), panorama, candidates,
@@ -461,401 +235,65 @@ void Follower::score(std::span<const planners::StepObservation> observations,
     const int k = observations[j].stop_action() + 1;
     logits[j] = Eigen::Map<const planners::Logits>(values[j].data_ptr<float>(), k);
   }
-  if (m.recording) {
-    detail::StepRecord record{index, masked, step.h, {}};
-    for (const auto& obs : observations) record.actions.push_back(obs.stop_action() + 1);
-    m.records.push_back(std::move(record));
-  }
+  if (m.recorder) m.recorder->steps.push_back({index, masked, step.h});
+}
+
+void Follower::reorder(std::span<const std::size_t> parents) {
+  auto& m = *impl_;
+  if (m.recorder) throw Error("", "follower", "reorder() while a trainer records its steps");
+  check_parents(parents, m.instr_ids.size());
+  std::vector<std::int64_t> rows(parents.begin(), parents.end());
+  std::vector<std::string> ids;
+  for (const auto p : parents) ids.push_back(m.instr_ids[p]);
+  m.instr_ids = std::move(ids);
+  if (!m.ctx.defined()) return;
+  const auto index = torch::tensor(rows, torch::kLong);
+  for (auto* t : {&m.ctx, &m.lang_mask, &m.h_tilde, &m.c}) *t = t->index_select(0, index);
 }
 
 void Follower::end() {
   auto& m = *impl_;
   m.ctx = m.lang_mask = m.h_tilde = m.c = torch::Tensor();
+  m.instr_ids.clear();
 }
 
 void Follower::save(const std::filesystem::path& file) const {
-  torch::serialize::OutputArchive archive;
-  detail::write_follower(archive, *impl_);
-  graph::write_text_file_atomic(file, detail::archive_bytes(archive));
+  detail::CheckpointWriter w(kKind, impl_->config.observations);
+  detail::write_follower(w, *this);
+  w.save(file);
 }
 
 Follower Follower::load(const std::filesystem::path& file, InstructionEncoder encode) {
-  torch::serialize::InputArchive archive;
-  detail::read_archive(archive, graph::read_text_file(file), file.string());
-  Follower follower(detail::read_follower_config(archive, file.string()), std::move(encode), 0);
-  detail::read_parameters(archive, follower.impl_->net, file.string());
+  detail::CheckpointReader r(file, kKind);
+  Follower follower(detail::read_follower_config(r), std::move(encode), 0);
+  r.modules({{"follower", follower.impl_->net.ptr()}});
   return follower;
 }
 
-}  // namespace avln::policy
+namespace detail {
 
-// ---- FollowerTrainer ----
-
-namespace avln::policy {
-namespace {
-
-const char* name(Feedback f) {
-  return f == Feedback::teacher ? "teacher" : f == Feedback::sample ? "sample" : "mix";
-}
-const char* name(RewardKind r) { return r == RewardKind::paper ? "paper" : "envdrop"; }
-
-// What a rollout records per step, aligned with the follower's StepRecords.
-struct StepData {
-  std::vector<int> actions, teachers;
-  std::vector<double> rewards;
-};
-
-class RolloutRecorder : public planners::NavigatorVisitor {
- public:
-  RolloutRecorder(const graph::ScanSet& scans, const TrainOptions& options)
-      : scans_(scans), options_(options) {}
-  std::vector<StepData> steps;
-
-  void on_step(int, std::span<const planners::StepObservation> observations,
-               std::span<const planners::Logits>, std::span<const int> actions) override {
-    StepData data;
-    for (std::size_t j = 0; j < observations.size(); ++j) {
-      const auto& obs = observations[j];
-      data.actions.push_back(actions[j]);
-      data.teachers.push_back(obs.teacher_action);
-      data.rewards.push_back(reward(obs, actions[j]));
-    }
-    steps.push_back(std::move(data));
-  }
-
- private:
-  double reward(const planners::StepObservation& obs, int action) const {
-    const bool paper = options_.reward == RewardKind::paper;
-    if (action == obs.stop_action()) {
-      const double bonus = paper ? 3.0 : 2.0;
-      return obs.distance_to_goal < options_.success_distance ? bonus : -bonus;
-    }
-    const auto& paths = scans_.paths(obs.scan->name());
-    const double after =
-        paths.distance((*obs.candidates)[action].viewpoint, obs.scan->index(obs.episode->goal()));
-    const double change = obs.distance_to_goal - after;
-    if (paper) return change;
-    return change > 0 ? 1.0 : change < 0 ? -1.0 : 0.0;
-  }
-
-  const graph::ScanSet& scans_;
-  const TrainOptions& options_;
-};
-
-}  // namespace
-
-void check_observations(const graph::ScanSet& scans, const planners::ObservationSource& observations,
-                        std::span<const graph::Episode> episodes, const std::string& source) {
-  for (const auto& e : episodes) {
-    if (!scans.contains(e.scan)) throw Error(source, e.instr_id, "unknown scan " + e.scan);
-    const auto& scan = scans.scan(e.scan);
-    const auto start = scan.find(e.start());
-    if (!start) throw Error(source, e.instr_id, "unknown viewpoint " + e.start());
-    if (!observations.has(scan, *start))
-      throw Error(source, e.instr_id,
-                  "no observations for scan " + e.scan + " (viewpoint " + e.start() + ")");
-  }
+void write_follower(CheckpointWriter& w, const Follower& follower) {
+  const auto& impl = FollowerAccess::impl(follower);
+  w.string("follower/config", impl.config.to_json());
+  std::string words;
+  for (const auto& word : impl.config.vocabulary) words += word + '\n';
+  w.string("follower/vocabulary", words);
+  w.modules({{"follower", impl.net.ptr()}});
 }
 
-std::string TrainOptions::to_json() const {
-  avln::detail::JsonWriter w;
-  w.raw("{").key("batch").num(batch).raw(",").key("seed").num(seed).raw(",");
-  w.key("feedback").str(name(feedback)).raw(",").key("ml_weight").num(ml_weight).raw(",");
-  w.key("reward").str(name(reward)).raw(",").key("learning_rate").num(learning_rate).raw(",");
-  w.key("gradient_clip").num(gradient_clip).raw(",").key("gamma").num(gamma).raw(",");
-  w.key("entropy_weight").num(entropy_weight).raw(",").key("success_distance").num(success_distance).raw(",");
-  w.key("max_steps").num(max_steps).raw("}");
-  return w.take();
+FollowerConfig read_follower_config(CheckpointReader& r) {
+  const std::string words = r.string("follower/vocabulary");
+  std::vector<std::string> vocabulary;
+  for (std::size_t b = 0, e; b < words.size(); b = e + 1) {
+    e = words.find('\n', b);
+    if (e == std::string::npos) throw Error(r.file(), "follower/vocabulary", "not newline-terminated");
+    vocabulary.push_back(words.substr(b, e - b));
+  }
+  auto config = FollowerConfig::from_json(r.string("follower/config"), std::move(vocabulary),
+                                          r.observations(), r.file());
+  check_config(config, r.file());
+  return config;
 }
 
-TrainOptions TrainOptions::from_json(const std::string& json, const std::string& source) {
-  simdjson::dom::parser parser;
-  const auto obj =
-      avln::detail::object<Error>(avln::detail::parse_json<Error>(parser, json, source), source, "options");
-  auto field = [&](const char* key) { return avln::detail::field<Error>(obj, key, source, "options"); };
-  auto number = [&](const char* key) {
-    return avln::detail::number<Error>(field(key), source, std::string("options ") + key);
-  };
-  auto integer = [&](const char* key) {
-    return avln::detail::integer<Error>(field(key), source, std::string("options ") + key);
-  };
-  auto text = [&](const char* key) {
-    return avln::detail::string<Error>(field(key), source, std::string("options ") + key);
-  };
-  TrainOptions o;
-  o.batch = static_cast<int>(integer("batch"));
-  o.seed = static_cast<std::uint64_t>(integer("seed"));
-  const auto feedback = text("feedback");
-  if (feedback == "teacher")
-    o.feedback = Feedback::teacher;
-  else if (feedback == "sample")
-    o.feedback = Feedback::sample;
-  else if (feedback == "mix")
-    o.feedback = Feedback::mix;
-  else
-    throw Error(source, "options feedback", "unknown feedback '" + feedback + "'");
-  o.ml_weight = number("ml_weight");
-  const auto reward = text("reward");
-  if (reward == "paper")
-    o.reward = RewardKind::paper;
-  else if (reward == "envdrop")
-    o.reward = RewardKind::envdrop;
-  else
-    throw Error(source, "options reward", "unknown reward '" + reward + "'");
-  o.learning_rate = number("learning_rate");
-  o.gradient_clip = number("gradient_clip");
-  o.gamma = number("gamma");
-  o.entropy_weight = number("entropy_weight");
-  o.success_distance = number("success_distance");
-  o.max_steps = static_cast<int>(integer("max_steps"));
-  return o;
-}
-
-struct FollowerTrainer::State {
-  Follower* follower;
-  const graph::ScanSet* scans;
-  const planners::ObservationSource* observations;
-  std::vector<graph::Episode> train;
-  TrainOptions options;
-  std::unique_ptr<torch::optim::Adam> adam;
-  std::mt19937_64 data_rng;
-  std::vector<std::int64_t> order;  // shuffled episode indices of the current pass
-  std::size_t position = 0;
-  long long iteration = 0;
-
-  std::vector<graph::Episode> next_batch() {
-    std::vector<graph::Episode> batch;
-    while (batch.size() < static_cast<std::size_t>(options.batch)) {
-      if (position == order.size()) {  // new pass: Fisher-Yates with our own bounded draw
-        order.resize(train.size());
-        for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int64_t>(i);
-        for (std::size_t i = order.size(); i > 1; --i)
-          std::swap(order[i - 1], order[planners::uniform_below(data_rng, i)]);
-        position = 0;
-      }
-      batch.push_back(train[static_cast<std::size_t>(order[position++])]);
-    }
-    return batch;
-  }
-
-  // Runs a recorded rollout; returns what the visitor saw, the follower's records stay in impl.records.
-  std::vector<StepData> rollout(std::span<const graph::Episode> batch, planners::Choice choice,
-                                std::uint64_t seed) {
-    auto& impl = follower->impl();
-    impl.recording = true;
-    RolloutRecorder recorder(*scans, options);
-    planners::Navigator nav(*scans, *follower,
-                            {.choice = choice, .max_steps = options.max_steps, .seed = seed}, observations);
-    try {
-      nav.run(batch, &recorder);
-    } catch (...) {
-      impl.recording = false;
-      throw;
-    }
-    impl.recording = false;
-    return std::move(recorder.steps);
-  }
-
-  torch::Tensor imitation(const std::vector<StepData>& steps, std::size_t batch_size) {
-    auto& records = follower->impl().records;
-    torch::Tensor loss = torch::zeros({});
-    for (std::size_t t = 0; t < steps.size(); ++t) {
-      const auto target =
-          torch::tensor(std::vector<std::int64_t>(steps[t].teachers.begin(), steps[t].teachers.end()));
-      loss = loss + torch::nn::functional::cross_entropy(
-                        records[t].logits, target,
-                        torch::nn::functional::CrossEntropyFuncOptions().reduction(torch::kSum));
-    }
-    return loss / static_cast<double>(batch_size);
-  }
-
-  torch::Tensor a2c(const std::vector<StepData>& steps, std::size_t batch_size) {
-    auto& impl = follower->impl();
-    auto& records = impl.records;
-    // Discounted returns per slot, backwards; an episode cut by the step limit bootstraps with 0.
-    std::vector<std::vector<double>> returns(steps.size());
-    std::vector<double> running(batch_size, 0.0);
-    for (std::size_t t = steps.size(); t-- > 0;) {
-      const auto slots = records[t].slots.accessor<std::int64_t, 1>();
-      returns[t].resize(steps[t].rewards.size());
-      for (std::size_t j = 0; j < steps[t].rewards.size(); ++j) {
-        auto& r = running[static_cast<std::size_t>(slots[static_cast<std::int64_t>(j)])];
-        r = steps[t].rewards[j] + options.gamma * r;
-        returns[t][j] = r;
-      }
-    }
-    torch::Tensor loss = torch::zeros({});
-    double total = 0;
-    for (std::size_t t = 0; t < steps.size(); ++t) {
-      const auto& rec = records[t];
-      const auto log_probs = torch::log_softmax(rec.logits, 1);
-      const auto action =
-          torch::tensor(std::vector<std::int64_t>(steps[t].actions.begin(), steps[t].actions.end()));
-      const auto chosen = log_probs.gather(1, action.unsqueeze(1)).squeeze(1);
-      const auto finite = log_probs.masked_fill(torch::isinf(log_probs), 0.0);
-      const auto entropy = -(finite.exp() * finite).sum(1);
-      const auto value = impl.value(rec.h);
-      const auto ret = torch::tensor(returns[t], torch::kFloat);
-      const auto advantage = (ret - value).detach();
-      loss = loss + (-chosen * advantage).sum() + 0.5 * (ret - value).pow(2).sum() -
-             options.entropy_weight * entropy.sum();
-      total += static_cast<double>(steps[t].actions.size());
-    }
-    return loss / std::max(total, 1.0);
-  }
-};
-
-FollowerTrainer::FollowerTrainer(Follower& follower, const graph::ScanSet& scans,
-                                 const planners::ObservationSource& observations,
-                                 std::vector<graph::Episode> train, TrainOptions options)
-    : state_(std::make_unique<State>()) {
-  if (train.empty()) throw Error("", "training set", "has no episodes");
-  for (const auto& e : train)
-    if (!e.has_goal()) throw Error(e.instr_id, "goal", "training needs episodes with goals");
-  if (options.batch < 1) throw Error("", "batch", "must be positive");
-  check_observations(scans, observations, train, "training set");
-  if (observations.feature_size() != follower.config().feature_size)
-    throw Error("", "observations",
-                "feature size " + std::to_string(observations.feature_size()) +
-                    " differs from the follower's " + std::to_string(follower.config().feature_size));
-  auto& s = *state_;
-  s.follower = &follower;
-  s.scans = &scans;
-  s.observations = &observations;
-  s.train = std::move(train);
-  s.options = options;
-  s.data_rng.seed(options.seed);
-  s.adam = std::make_unique<torch::optim::Adam>(follower.impl().net->parameters(),
-                                                torch::optim::AdamOptions(options.learning_rate));
-  torch::manual_seed(options.seed);
-}
-
-FollowerTrainer::~FollowerTrainer() = default;
-long long FollowerTrainer::iteration() const noexcept { return state_->iteration; }
-const TrainOptions& FollowerTrainer::options() const noexcept { return state_->options; }
-Follower& FollowerTrainer::follower() noexcept { return *state_->follower; }
-const graph::ScanSet& FollowerTrainer::scans() const noexcept { return *state_->scans; }
-const planners::ObservationSource& FollowerTrainer::observations() const noexcept {
-  return *state_->observations;
-}
-
-IterationLosses FollowerTrainer::step() {
-  auto& s = *state_;
-  auto& impl = s.follower->impl();
-  const auto batch = s.next_batch();
-  s.follower->set_training(true);
-  IterationLosses out;
-  torch::Tensor loss = torch::zeros({});
-  if (s.options.feedback != Feedback::sample) {
-    const auto steps = s.rollout(batch, planners::Choice::teacher, 0);
-    const auto il = s.imitation(steps, batch.size());
-    out.imitation = il.item<double>();
-    loss = loss + il * (s.options.feedback == Feedback::teacher ? 1.0 : s.options.ml_weight);
-  }
-  if (s.options.feedback != Feedback::teacher) {
-    const std::uint64_t seed =
-        s.options.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(s.iteration);
-    const auto steps = s.rollout(batch, planners::Choice::sample, seed);
-    const auto rl = s.a2c(steps, batch.size());
-    out.a2c = rl.item<double>();
-    loss = loss + rl;
-  }
-  s.adam->zero_grad();
-  loss.backward();
-  for (auto* module : std::initializer_list<torch::nn::Module*>{
-           impl.net->encoder.get(), impl.net->decoder.get(), impl.net->critic.get()})
-    torch::nn::utils::clip_grad_norm_(module->parameters(), s.options.gradient_clip);
-  s.adam->step();
-  impl.records.clear();
-  s.follower->set_training(false);
-  out.total = loss.item<double>();
-  ++s.iteration;
-  return out;
-}
-
-double FollowerTrainer::imitation_loss(std::span<const graph::Episode> episodes) {
-  auto& s = *state_;
-  const bool was_training = s.follower->training();
-  s.follower->set_training(false);
-  const torch::NoGradGuard no_grad;
-  const auto steps = s.rollout(episodes, planners::Choice::teacher, 0);
-  const double loss = s.imitation(steps, episodes.size()).item<double>();
-  s.follower->impl().records.clear();
-  s.follower->set_training(was_training);
-  return loss;
-}
-
-void FollowerTrainer::save_checkpoint(const std::filesystem::path& file) const {
-  const auto& s = *state_;
-  torch::serialize::OutputArchive archive;
-  detail::write_follower(archive, s.follower->impl());
-  torch::serialize::OutputArchive optimizer;
-  s.adam->save(optimizer);
-  archive.write("trainer/optimizer", optimizer);
-  archive.write("trainer/options", c10::IValue(s.options.to_json()));
-  archive.write("trainer/iteration", c10::IValue(static_cast<std::int64_t>(s.iteration)));
-  std::ostringstream rng;
-  rng << s.data_rng;
-  archive.write("trainer/data_rng", c10::IValue(rng.str()));
-  archive.write("trainer/order", torch::tensor(s.order, torch::kLong));
-  archive.write("trainer/position", c10::IValue(static_cast<std::int64_t>(s.position)));
-  auto generator = at::detail::getDefaultCPUGenerator();
-  {
-    std::lock_guard<std::mutex> lock(generator.mutex());
-    archive.write("trainer/torch_rng", generator.get_state());
-  }
-  graph::write_text_file_atomic(file, detail::archive_bytes(archive));
-}
-
-void FollowerTrainer::load_checkpoint(const std::filesystem::path& file) {
-  auto& s = *state_;
-  const std::string path = file.string();
-  torch::serialize::InputArchive archive;
-  detail::read_archive(archive, graph::read_text_file(file), path);
-  const auto stored = detail::read_follower_config(archive, path);
-  const auto& mine = s.follower->config();
-  if (stored.vocabulary != mine.vocabulary)
-    throw Error(path, "vocabulary",
-                "the checkpoint's vocabulary (" + std::to_string(stored.vocabulary.size()) +
-                    " tokens) differs from this run's (" + std::to_string(mine.vocabulary.size()) +
-                    " tokens)");
-  if (stored.to_json() != mine.to_json())
-    throw Error(
-        path, "follower config",
-        "the checkpoint holds a model of another size: " + stored.to_json() + " vs " + mine.to_json());
-  if (stored.observations != mine.observations)
-    throw Error(path, "observations",
-                "the checkpoint was trained on other observations: " + stored.observations);
-  const auto options = TrainOptions::from_json(detail::read_string(archive, "trainer/options", path), path);
-  if (!(options == s.options))
-    throw Error(path, "training options",
-                "the checkpoint was trained with " + options.to_json() + ", not " + s.options.to_json());
-  detail::read_parameters(archive, s.follower->impl().net, path);
-  try {
-    torch::serialize::InputArchive optimizer;
-    archive.read("trainer/optimizer", optimizer);
-    s.adam->load(optimizer);
-    c10::IValue value;
-    archive.read("trainer/iteration", value);
-    s.iteration = value.toInt();
-    archive.read("trainer/position", value);
-    s.position = static_cast<std::size_t>(value.toInt());
-    std::istringstream rng(detail::read_string(archive, "trainer/data_rng", path));
-    rng >> s.data_rng;
-    torch::Tensor order, generator_state;
-    archive.read("trainer/order", order);
-    s.order.assign(order.data_ptr<std::int64_t>(), order.data_ptr<std::int64_t>() + order.numel());
-    archive.read("trainer/torch_rng", generator_state);
-    auto generator = at::detail::getDefaultCPUGenerator();
-    std::lock_guard<std::mutex> lock(generator.mutex());
-    generator.set_state(generator_state);
-  } catch (const c10::Error& e) {
-    throw Error(path, "trainer state", std::string("unreadable: ") + e.what_without_backtrace());
-  }
-  if (s.position > s.order.size()) throw Error(path, "trainer/position", "beyond the stored data order");
-  for (auto i : s.order)
-    if (i < 0 || static_cast<std::size_t>(i) >= s.train.size())
-      throw Error(path, "trainer/order", "refers to episodes this training set does not have");
-}
-
+}  // namespace detail
 }  // namespace avln::policy

@@ -6,6 +6,8 @@
 #include <avln/policy/error.hpp>
 #include <avln/policy/training_run.hpp>
 #include <chrono>
+#include <fstream>
+#include <sstream>
 
 namespace avln::policy {
 namespace {
@@ -14,8 +16,12 @@ namespace fs = std::filesystem;
 
 const char* const kRunFiles[] = {"run.json", "log.jsonl", "checkpoint.pt", "best.pt", "best.json"};
 
-// Prepares the folder; returns true when a run is resumed.
+// Prepares the folder: refuses what the options do not allow, removes an overwritten run.
 void prepare_dir(const RunOptions& o) {
+  if (o.iterations < 0) throw Error(o.dir.string(), "iterations", "must not be negative");
+  if (o.validate_every < 1) throw Error(o.dir.string(), "validate_every", "must be positive");
+  if (o.report_every < 1) throw Error(o.dir.string(), "report_every", "must be positive");
+  if (o.validation_batch < 1) throw Error(o.dir.string(), "validation_batch", "must be positive");
   const auto identity_file = o.dir / "run.json";
   if (fs::exists(identity_file)) {
     const std::string held = graph::read_text_file(identity_file);
@@ -30,6 +36,8 @@ void prepare_dir(const RunOptions& o) {
   } else if (o.resume) {
     throw Error(o.dir.string(), "run.json", "no run to resume");
   }
+  if (o.resume && !o.overwrite && !fs::exists(o.dir / "checkpoint.pt"))
+    throw Error(o.dir.string(), "checkpoint.pt", "the run has no checkpoint to resume from");
   fs::create_directories(o.dir);
   if (!fs::exists(identity_file)) graph::write_text_file_atomic(identity_file, o.identity);
 }
@@ -40,19 +48,48 @@ std::string duration(double seconds) {
                    : fmt::format("{}m{:02}s", s / 60, s % 60);
 }
 
+// Keeps the complete lines of log.jsonl up to `iteration` (those after it belong to iterations the
+// checkpoint does not hold; an unterminated last line is a report cut short), written atomically.
+void truncate_log(const fs::path& log, long long iteration) {
+  if (!fs::exists(log)) return;
+  const std::string text = graph::read_text_file(log);
+  std::string kept;
+  simdjson::dom::parser parser;
+  for (std::size_t b = 0, e; (e = text.find('\n', b)) != std::string::npos; b = e + 1) {
+    const std::string line = text.substr(b, e - b);
+    simdjson::dom::element doc;
+    std::int64_t at = 0;
+    if (parser.parse(line).get(doc) || doc["iteration"].get(at))
+      throw Error(log.string(),
+                  "line " + std::to_string(std::count(text.begin(), text.begin() + b, '\n') + 1),
+                  "not a report line");
+    if (at <= iteration) kept += line + '\n';
+  }
+  if (kept != text) graph::write_text_file_atomic(log, kept);
+}
+
+// Appends one whole line and flushes it (a crash leaves at most an unterminated last line).
+void append_line(const fs::path& file, const std::string& line) {
+  std::ofstream out(file, std::ios::binary | std::ios::app);
+  out << line << std::flush;
+  if (!out) throw Error(file.string(), "", "cannot append to the file");
+}
+
 }  // namespace
 
 std::vector<graph::EpisodeResult> run_follower(Follower& follower, const graph::ScanSet& scans,
                                                const planners::ObservationSource& observations,
                                                std::span<const graph::Episode> episodes, std::size_t batch,
                                                int max_steps) {
-  const bool was_training = follower.training();
+  struct EvaluationMode {
+    Follower& follower;
+    bool was_training;
+    ~EvaluationMode() { follower.set_training(was_training); }
+  } mode{follower, follower.training()};
   follower.set_training(false);
   planners::Navigator nav(scans, follower, {.choice = planners::Choice::argmax, .max_steps = max_steps},
                           &observations);
-  auto results = nav.run_all(episodes, batch);
-  follower.set_training(was_training);
-  return results;
+  return nav.run_all(episodes, batch);
 }
 
 RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSet>& validation,
@@ -61,20 +98,25 @@ RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSe
   const auto checkpoint = o.dir / "checkpoint.pt";
   const auto best_file = o.dir / "best.json";
   RunSummary summary;
-  if (o.resume && fs::exists(o.dir / "checkpoint.pt")) {
+  const auto log_file = o.dir / "log.jsonl";
+  if (o.resume && !o.overwrite) {
     trainer.load_checkpoint(checkpoint);
+    truncate_log(log_file, trainer.iteration());
     if (fs::exists(best_file)) {
       simdjson::dom::parser parser;
       const std::string text = graph::read_text_file(best_file);
-      const auto obj = detail::object<Error>(detail::parse_json<Error>(parser, text, best_file.string()),
-                                             best_file.string(), "");
-      summary.best_iteration = detail::integer<Error>(
-          detail::field<Error>(obj, "iteration", best_file.string(), ""), best_file.string(), "iteration");
+      const auto obj = avln::detail::object<Error>(
+          avln::detail::parse_json<Error>(parser, text, best_file.string()), best_file.string(), "");
+      summary.best_iteration =
+          avln::detail::integer<Error>(avln::detail::field<Error>(obj, "iteration", best_file.string(), ""),
+                                       best_file.string(), "iteration");
       summary.best_success_rate =
-          detail::number<Error>(detail::field<Error>(obj, "success_rate", best_file.string(), ""),
-                                best_file.string(), "success_rate");
+          avln::detail::number<Error>(avln::detail::field<Error>(obj, "success_rate", best_file.string(), ""),
+                                      best_file.string(), "success_rate");
     }
     progress << "resumed " << o.dir.string() << " at iteration " << trainer.iteration() << "\n";
+  } else {
+    fs::remove(log_file);
   }
   const auto start = std::chrono::steady_clock::now();
   auto last_report = start;
@@ -97,14 +139,13 @@ RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSe
     const double rate = n / std::max(window, 1e-9);
     const double left =
         static_cast<double>(o.iterations - it) / std::max(static_cast<double>(it - first) / elapsed, 1e-9);
-    detail::JsonWriter line;
+    avln::detail::JsonWriter line;
     line.raw("{").key("iteration").num(it).raw(", ").key("imitation").num(sum.imitation / n).raw(", ");
     line.key("a2c").num(sum.a2c / n).raw(", ").key("loss").num(sum.total / n).raw(", ");
     line.key("it_per_s").num(rate).raw(", ").key("elapsed_s").num(elapsed);
     std::string text = fmt::format("iter {}/{}  il {:.4f}  a2c {:.4f}  {:.2f} it/s  left {}", it,
                                    o.iterations, sum.imitation / n, sum.a2c / n, rate, duration(left));
     if (validate) {
-      trainer.save_checkpoint(checkpoint);
       line.raw(", ").key("val").raw("{");
       for (std::size_t v = 0; v < validation.size(); ++v) {
         const auto results =
@@ -119,7 +160,7 @@ RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSe
           summary.best_success_rate = score.success_rate;
           summary.best_iteration = it;
           trainer.follower().save(o.dir / "best.pt");
-          detail::JsonWriter best;
+          avln::detail::JsonWriter best;
           best.raw("{")
               .key("iteration")
               .num(it)
@@ -134,9 +175,8 @@ RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSe
       line.raw("}");
     }
     line.raw("}\n");
-    std::string log =
-        fs::exists(o.dir / "log.jsonl") ? graph::read_text_file(o.dir / "log.jsonl") : std::string();
-    graph::write_text_file_atomic(o.dir / "log.jsonl", log + line.take());
+    append_line(log_file, line.take());  // before the checkpoint: a resume truncates what it lacks
+    if (validate) trainer.save_checkpoint(checkpoint);
     progress << text << "\n" << std::flush;
     sum = {};
     reported_at = it;

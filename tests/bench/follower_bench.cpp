@@ -10,6 +10,7 @@
 #include <avln/graph/tokenizer.hpp>
 #include <avln/planners/navigator.hpp>
 #include <avln/policy/instruction_encoder.hpp>
+#include <avln/policy/runtime.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>
 #include <filesystem>
@@ -62,6 +63,7 @@ struct World {
     policy::FollowerConfig c;
     c.vocabulary = vocabulary->tokens();
     c.feature_size = features.feature_size();
+    c.observations.hash_dims = kVisual;  // the spec's visual width (the bench's features are not stored)
     return policy::Follower(c, policy::vocabulary_encoder(vocabulary, 80), 1);
   }
   std::unique_ptr<graph::ScanSet> scans;
@@ -76,7 +78,7 @@ const World& world() {
 }
 
 void train_bench(benchmark::State& state, policy::Feedback feedback) {
-  policy::Follower::configure_runtime(1);
+  policy::configure_process_runtime(1);
   const auto& w = world();
   auto f = w.follower();
   policy::FollowerTrainer t(f, *w.scans, w.features, w.train->episodes(),
@@ -93,7 +95,7 @@ void BM_TrainMix(benchmark::State& state) { train_bench(state, policy::Feedback:
 // Evaluation-mode rollouts of 64 episodes along the teacher's route (an untrained argmax policy would
 // stop or wander at random lengths; the model's work per step is the same).
 void BM_Inference(benchmark::State& state) {
-  policy::Follower::configure_runtime(1);
+  policy::configure_process_runtime(1);
   const auto& w = world();
   auto f = w.follower();
   const auto& episodes = w.train->episodes();

@@ -121,6 +121,7 @@ struct WrongSizeScorer : Scorer {
   void score(std::span<const StepObservation> obs, std::vector<Logits>& logits) override {
     logits.assign(obs.size(), Logits::Zero(1));
   }
+  void reorder(std::span<const std::size_t>) override {}
 };
 
 TEST(Navigator, LogitsOfTheWrongSizeAreAnError) {

@@ -1,95 +1,134 @@
-// Shared pieces of the policy tests: a cheap deterministic observation source, a small follower and
-// a few real val_seen episodes.
+// Shared pieces of the policy tests, built with the production code: a small synthetic world (written
+// to a folder of this process), its object observations from an ObservationSpec, the instruction
+// vocabulary and encoder, small followers; and the real-data counterparts for the few real tests.
+// Usage: const auto& w = avln::test::policy_world();  auto f = avln::test::small_follower(w);
+//        avln::planners::Navigator nav(w.scans, f, {}, w.features());
 #pragma once
 
+#include <unistd.h>
+
 #include <avln/graph/dataset.hpp>
-#include <avln/graph/panorama.hpp>
+#include <avln/graph/synthetic_world.hpp>
 #include <avln/graph/tokenizer.hpp>
-#include <avln/planners/observation_source.hpp>
 #include <avln/policy/follower.hpp>
-#include <set>
+#include <avln/policy/instruction_encoder.hpp>
+#include <avln/policy/observation_spec.hpp>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "test_data.hpp"
 
 namespace avln::test {
 
-// Visual part: `visual` pseudo-random floats per (viewpoint, view) from a hash; then the angle feature.
-class HashObservations final : public planners::ObservationSource {
- public:
-  explicit HashObservations(int visual, std::set<std::string> missing_scans = {})
-      : visual_(visual), missing_(std::move(missing_scans)) {}
-  int feature_size() const override { return visual_ + graph::kAngleFeatureSize; }
-  bool has(const graph::Scan& scan, graph::VertexId) const override { return !missing_.count(scan.name()); }
-  void fill(planners::StepObservation& obs) const override {
-    const int f = feature_size();
-    const double base = graph::view_heading(obs.view_index);
-    obs.panorama.resize(graph::kViewCount, f);
-    for (int i = 0; i < graph::kViewCount; ++i) {
-      visual_row(obs.scan->viewpoint_id(obs.viewpoint), i, obs.panorama.row(i).data());
-      const auto a = graph::angle_feature(graph::view_heading(i) - base, graph::view_elevation(i));
-      std::copy(a.begin(), a.end(), obs.panorama.row(i).data() + visual_);
-    }
-    const auto& cands = *obs.candidates;
-    obs.candidate_features = planners::FeatureMatrix::Zero(static_cast<long>(cands.size()) + 1, f);
-    for (std::size_t k = 0; k < cands.size(); ++k) {
-      obs.candidate_features.row(k).head(visual_) = obs.panorama.row(cands[k].point_id).head(visual_);
-      const auto a = graph::angle_feature(cands[k].heading, cands[k].elevation);
-      std::copy(a.begin(), a.end(), obs.candidate_features.row(k).data() + visual_);
-    }
+// Observations, vocabulary and episodes of one data folder (synthetic or real).
+struct PolicyData {
+  std::filesystem::path dir;
+  graph::ScanSet scans;
+  std::vector<graph::Episode> train, val;  // val: val_seen
+  std::shared_ptr<const graph::Vocabulary> vocabulary;
+  policy::ObservationSpec spec;
+  policy::BuiltObservations observations;
+  const planners::ObservationSource& features() const { return *observations.features; }
+  ~PolicyData() {
+    std::error_code ignored;
+    if (dir.string().find("policy-world-") != std::string::npos) std::filesystem::remove_all(dir, ignored);
   }
-
- private:
-  void visual_row(const std::string& viewpoint, int view, float* out) const {
-    std::uint64_t h =
-        std::hash<std::string>{}(viewpoint) ^ (0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(view + 1));
-    for (int d = 0; d < visual_; ++d) {
-      h ^= h >> 33;
-      h *= 0xff51afd7ed558ccdull;
-      h ^= h >> 29;
-      out[d] = static_cast<float>(h % 1000) / 1000.0f;
-    }
-  }
-  int visual_;
-  std::set<std::string> missing_;
 };
 
-inline const graph::Dataset& val_seen_dataset() {
-  static const auto data = graph::Dataset::load(data_dir() / "R2R" / "R2R_val_seen.json");
+inline std::vector<graph::Episode> load_episodes(const std::filesystem::path& file,
+                                                 const graph::ScanSet& scans) {
+  const auto dataset = graph::Dataset::load(file);
+  std::vector<graph::Episode> out;
+  for (const auto& e : dataset.episodes())
+    if (scans.contains(e.scan)) out.push_back(e);
+  return out;
+}
+
+// Three houses (two for training and val_seen), a few dozen training instructions; the object
+// vocabulary of the training houses, l1 area fractions (the CLI's encoding).
+inline const PolicyData& policy_world() {
+  static const PolicyData data = [] {
+    graph::SyntheticWorldOptions o;
+    o.seed = 11;
+    o.houses = 3;
+    o.unseen_houses = 1;
+    o.train_paths_per_house = 6;
+    o.val_seen_paths_per_house = 3;
+    o.val_unseen_paths_per_house = 1;
+    o.test_paths_per_house = 1;
+    o.min_rooms = 5;
+    o.max_rooms = 6;
+    const auto world = graph::SyntheticWorld::generate(o);
+    const auto dir = temp_dir("policy-world-" + std::to_string(::getpid()));
+    world.write(dir);
+    auto scans = graph::ScanSet::load(dir / "connectivity");
+    auto train = load_episodes(dir / "R2R" / "R2R_train.json", scans);
+    auto val = load_episodes(dir / "R2R" / "R2R_val_seen.json", scans);
+    const auto dataset = graph::Dataset::load(dir / "R2R" / "R2R_train.json");
+    auto vocabulary = std::make_shared<const graph::Vocabulary>(graph::Vocabulary::build({&dataset}, 1));
+    auto spec = policy::ObservationSpec::from_data(dir / "BBox", scans, world.train_scans(), 1);
+    auto observations = policy::build_observations(spec, dir / "BBox", scans);
+    return PolicyData{dir,
+                      std::move(scans),
+                      std::move(train),
+                      std::move(val),
+                      std::move(vocabulary),
+                      std::move(spec),
+                      std::move(observations)};
+  }();
   return data;
 }
 
-inline std::vector<graph::Episode> val_seen_episodes(std::size_t n, std::size_t offset = 0) {
-  const auto& all = val_seen_dataset().episodes();
-  return {all.begin() + static_cast<long>(offset), all.begin() + static_cast<long>(offset + n)};
+// The real data of one val_seen scan: its episodes (train = val = those), the vocabulary of
+// val_seen, the object observations of that scan. Call after AVLN_REQUIRE_DATA().
+inline const PolicyData& real_policy_data() {
+  static const PolicyData data = [] {
+    const auto dir = data_dir();
+    const auto val_seen = graph::Dataset::load(dir / "R2R" / "R2R_val_seen.json");
+    const std::string scan = val_seen.episodes().front().scan;
+    auto scans = graph::ScanSet::from_scans({real_scans().scan(scan)}, 1);
+    auto episodes = load_episodes(dir / "R2R" / "R2R_val_seen.json", scans);
+    auto vocabulary = std::make_shared<const graph::Vocabulary>(graph::Vocabulary::build({&val_seen}, 5));
+    auto spec = policy::ObservationSpec::from_data(dir / "BBox", scans, {scan}, 1);
+    auto observations = policy::build_observations(spec, dir / "BBox", scans);
+    return PolicyData{dir,
+                      std::move(scans),
+                      episodes,
+                      episodes,
+                      std::move(vocabulary),
+                      std::move(spec),
+                      std::move(observations)};
+  }();
+  return data;
 }
 
-inline const graph::Vocabulary& val_seen_vocabulary() {
-  static const auto vocab = graph::Vocabulary::build({&val_seen_dataset()}, 5);
-  return vocab;
-}
-
-inline policy::InstructionEncoder encoder(const graph::Vocabulary& vocab, std::size_t max_length) {
-  return [&vocab, max_length](const std::string& text) {
-    const auto ids = vocab.encode(text, max_length);
-    return ids ? std::vector<std::int64_t>(ids->begin(), ids->end()) : std::vector<std::int64_t>{};
-  };
-}
-
-inline policy::FollowerConfig small_config(int feature_size, int hidden = 32) {
+inline policy::FollowerConfig small_config(const PolicyData& d, int hidden = 32) {
   policy::FollowerConfig c;
-  c.vocabulary = val_seen_vocabulary().tokens();
-  c.feature_size = feature_size;
+  c.vocabulary = d.vocabulary->tokens();
+  c.feature_size = d.features().feature_size();
   c.word_embedding = 16;
   c.hidden = hidden;
   c.action_embedding = 8;
   c.max_instruction_length = 40;
+  c.observations = d.spec;
   return c;
 }
 
-inline policy::Follower small_follower(int feature_size, std::uint64_t seed = 1, int hidden = 32) {
-  auto c = small_config(feature_size, hidden);
-  return policy::Follower(
-      c, encoder(val_seen_vocabulary(), static_cast<std::size_t>(c.max_instruction_length)), seed);
+inline policy::InstructionEncoder encoder(const PolicyData& d) {
+  return policy::vocabulary_encoder(d.vocabulary, 40);
+}
+
+inline policy::Follower small_follower(const PolicyData& d, std::uint64_t seed = 1, int hidden = 32) {
+  return policy::Follower(small_config(d, hidden), encoder(d), seed);
+}
+
+// The first n episodes from `offset` (wrapping around).
+inline std::vector<graph::Episode> episodes(const std::vector<graph::Episode>& all, std::size_t n,
+                                            std::size_t offset = 0) {
+  std::vector<graph::Episode> out;
+  for (std::size_t i = 0; i < n; ++i) out.push_back(all[(offset + i) % all.size()]);
+  return out;
 }
 
 }  // namespace avln::test

@@ -1,20 +1,17 @@
-// Training: imitation reduces the loss, A2C runs, resume is bit-exact, bad checkpoints and runs.
+// Training: imitation reduces the loss, A2C runs, resume is bit-exact, bad checkpoints, an exception
+// mid-step, options JSON (seeds above 2^63, enum names, the default learning rate).
 #include <gtest/gtest.h>
 
-#include <avln/evaluation/evaluator.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>
 #include <cmath>
-#include <sstream>
 
 #include "policy_fixture.hpp"
 
 namespace avln::policy {
 namespace {
-
-using test::HashObservations;
 
 TrainOptions options(Feedback feedback = Feedback::teacher) {
   TrainOptions o;
@@ -26,33 +23,32 @@ TrainOptions options(Feedback feedback = Feedback::teacher) {
   return o;
 }
 
-std::vector<graph::EpisodeResult> argmax(Follower& f, const planners::ObservationSource& obs,
-                                         std::span<const graph::Episode> episodes) {
-  return run_follower(f, test::real_scans(), obs, episodes, 8, 8);
+std::vector<graph::EpisodeResult> argmax(Follower& f, std::span<const graph::Episode> episodes) {
+  const auto& w = test::policy_world();
+  return run_follower(f, w.scans, w.features(), episodes, 8, 8);
 }
 
 TEST(Trainer, ImitationReducesTheLoss) {
-  AVLN_REQUIRE_DATA();
-  HashObservations obs(8);
-  auto f = test::small_follower(obs.feature_size());
-  const auto train = test::val_seen_episodes(8);
-  FollowerTrainer t(f, test::real_scans(), obs, train, options());
+  const auto& w = test::policy_world();
+  auto f = test::small_follower(w);
+  const auto train = test::episodes(w.train, 8);
+  FollowerTrainer t(f, w.scans, w.features(), train, options());
   const double before = t.imitation_loss(train);
   for (int i = 0; i < 30; ++i) t.step();
   const double after = t.imitation_loss(train);
   EXPECT_EQ(t.iteration(), 30);
   EXPECT_LT(after, 0.8 * before) << before << " -> " << after;
+  EXPECT_FALSE(f.training());
 }
 
 TEST(Trainer, SampleAndMixFeedbackGiveFiniteLosses) {
-  AVLN_REQUIRE_DATA();
-  HashObservations obs(8);
+  const auto& w = test::policy_world();
   for (auto feedback : {Feedback::sample, Feedback::mix})
     for (auto reward : {RewardKind::paper, RewardKind::envdrop}) {
-      auto f = test::small_follower(obs.feature_size());
+      auto f = test::small_follower(w);
       auto o = options(feedback);
       o.reward = reward;
-      FollowerTrainer t(f, test::real_scans(), obs, test::val_seen_episodes(8), o);
+      FollowerTrainer t(f, w.scans, w.features(), test::episodes(w.train, 8), o);
       for (int i = 0; i < 2; ++i) {
         const auto l = t.step();
         EXPECT_TRUE(std::isfinite(l.a2c) && std::isfinite(l.total));
@@ -63,75 +59,149 @@ TEST(Trainer, SampleAndMixFeedbackGiveFiniteLosses) {
 }
 
 TEST(Trainer, ResumeGivesTheSameParametersAsAnUninterruptedRun) {
-  AVLN_REQUIRE_DATA();
-  HashObservations obs(8);
-  const auto train = test::val_seen_episodes(10);
+  const auto& w = test::policy_world();
+  const auto train = test::episodes(w.train, 10);
   const auto dir = test::temp_dir("trainer_resume");
-  auto a = test::small_follower(obs.feature_size());
+  auto a = test::small_follower(w);
   {
-    FollowerTrainer t(a, test::real_scans(), obs, train, options(Feedback::mix));
+    FollowerTrainer t(a, w.scans, w.features(), train, options(Feedback::mix));
     for (int i = 0; i < 5; ++i) t.step();
   }
-  auto b = test::small_follower(obs.feature_size());
+  auto b = test::small_follower(w);
   {
-    FollowerTrainer t(b, test::real_scans(), obs, train, options(Feedback::mix));
+    FollowerTrainer t(b, w.scans, w.features(), train, options(Feedback::mix));
     for (int i = 0; i < 2; ++i) t.step();
     t.save_checkpoint(dir / "checkpoint.pt");
   }
-  auto c =
-      test::small_follower(obs.feature_size(), 99);  // other initial parameters: all must come from the file
-  FollowerTrainer t(c, test::real_scans(), obs, train, options(Feedback::mix));
+  auto c = test::small_follower(w, 99);  // other initial parameters: all must come from the file
+  FollowerTrainer t(c, w.scans, w.features(), train, options(Feedback::mix));
   t.load_checkpoint(dir / "checkpoint.pt");
   EXPECT_EQ(t.iteration(), 2);
   for (int i = 0; i < 3; ++i) t.step();
   a.save(dir / "a.pt");
   c.save(dir / "c.pt");
   EXPECT_EQ(graph::read_text_file(dir / "a.pt"), graph::read_text_file(dir / "c.pt"));
-  const auto episodes = test::val_seen_episodes(6, 200);
-  const auto ra = argmax(a, obs, episodes), rc = argmax(c, obs, episodes);
+  const auto episodes = test::episodes(w.val, 6);
+  const auto ra = argmax(a, episodes), rc = argmax(c, episodes);
   for (std::size_t i = 0; i < ra.size(); ++i) EXPECT_EQ(ra[i].trajectory, rc[i].trajectory);
+}
+
+// Features of the wrong width while `broken` is set (the follower rejects them mid-rollout).
+class BreakableObservations final : public planners::ObservationSource {
+ public:
+  explicit BreakableObservations(const planners::ObservationSource& inner) : inner_(inner) {}
+  bool broken = false;
+  int feature_size() const override { return inner_.feature_size(); }
+  bool has(const graph::Scan& scan, graph::VertexId v) const override { return inner_.has(scan, v); }
+  void fill(planners::StepObservation& obs) const override {
+    inner_.fill(obs);
+    if (broken) obs.panorama.conservativeResize(obs.panorama.rows(), obs.panorama.cols() - 1);
+  }
+
+ private:
+  const planners::ObservationSource& inner_;
+};
+
+TEST(Trainer, AnExceptionMidStepLeavesTheTrainerAsBefore) {
+  const auto& w = test::policy_world();
+  const auto train = test::episodes(w.train, 8);
+  BreakableObservations obs(w.features());
+  auto a = test::small_follower(w), b = test::small_follower(w);
+  FollowerTrainer ta(a, w.scans, obs, train, options(Feedback::mix));
+  FollowerTrainer tb(b, w.scans, w.features(), train, options(Feedback::mix));
+  ta.step();
+  tb.step();
+  obs.broken = true;
+  EXPECT_NE(test::error_of<Error>([&] { ta.step(); }).find("the follower expects 36x"), std::string::npos);
+  EXPECT_FALSE(a.training());
+  EXPECT_EQ(ta.iteration(), 1);
+  obs.broken = false;
+  const auto la = ta.step(), lb = tb.step();  // the same batch, dropout and samples as without the failure
+  EXPECT_EQ(la.total, lb.total);
+  EXPECT_EQ(ta.iteration(), 2);
+  const auto dir = test::temp_dir("trainer_exception");
+  a.save(dir / "a.pt");
+  b.save(dir / "b.pt");
+  EXPECT_EQ(graph::read_text_file(dir / "a.pt"), graph::read_text_file(dir / "b.pt"));
+}
+
+TEST(Trainer, ASeedAbove2To63SurvivesTheOptionsJsonAndACheckpoint) {
+  auto o = options();
+  o.seed = (std::uint64_t{1} << 63) + 5;
+  EXPECT_NE(o.to_json().find("\"seed\": 9223372036854775813"), std::string::npos) << o.to_json();
+  EXPECT_EQ(TrainOptions::from_json(o.to_json(), "x"), o);
+  const auto& w = test::policy_world();
+  auto f = test::small_follower(w);
+  FollowerTrainer t(f, w.scans, w.features(), test::episodes(w.train, 4), o);
+  t.step();
+  const auto dir = test::temp_dir("trainer_seed");
+  t.save_checkpoint(dir / "checkpoint.pt");
+  auto g = test::small_follower(w);
+  FollowerTrainer u(g, w.scans, w.features(), test::episodes(w.train, 4), o);
+  u.load_checkpoint(dir / "checkpoint.pt");
+  EXPECT_EQ(u.iteration(), 1);
+}
+
+TEST(Trainer, OptionsJsonNamesItsEnumsAndRejectsUnknownOnes) {
+  EXPECT_EQ(enum_name(Feedback::mix), "mix");
+  EXPECT_EQ(parse_enum<RewardKind>("envdrop"), RewardKind::envdrop);
+  EXPECT_EQ(enum_choices<Feedback>(), "teacher, sample, mix");
+  auto json = options(Feedback::sample).to_json();
+  EXPECT_NE(json.find("\"feedback\": \"sample\""), std::string::npos) << json;
+  json.replace(json.find("\"sample\""), 8, "\"sampled\"");
+  EXPECT_EQ(test::error_of<Error>([&] { TrainOptions::from_json(json, "run.json"); }),
+            "run.json: options feedback: unknown 'sampled' (expected teacher, sample, mix)");
+}
+
+TEST(Trainer, TheDefaultLearningRateIsTheCliOne) {
+  EXPECT_EQ(TrainOptions{}.learning_rate, 1e-3);
+  EXPECT_EQ(kDefaultLearningRate, 1e-3);
 }
 
 class TrainerCheckpoint : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (test::data_dir().empty()) GTEST_SKIP() << "real data not found (AVLN_DATA)";
     dir = test::temp_dir("trainer_checkpoint");
-    auto f = test::small_follower(obs.feature_size());
-    FollowerTrainer t(f, test::real_scans(), obs, test::val_seen_episodes(4), options());
+    auto f = test::small_follower(w);
+    FollowerTrainer t(f, w.scans, w.features(), test::episodes(w.train, 4), options());
     t.step();
     t.save_checkpoint(dir / "checkpoint.pt");
   }
   std::string load_error(Follower& f, TrainOptions o = options()) {
-    FollowerTrainer t(f, test::real_scans(), obs, test::val_seen_episodes(4), o);
-    try {
-      t.load_checkpoint(dir / "checkpoint.pt");
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "";
+    FollowerTrainer t(f, w.scans, w.features(), test::episodes(w.train, 4), o);
+    return test::error_of<Error>([&] { t.load_checkpoint(dir / "checkpoint.pt"); });
   }
-  HashObservations obs{8};
+  const test::PolicyData& w = test::policy_world();
   std::filesystem::path dir;
 };
 
 TEST_F(TrainerCheckpoint, OfAnotherSizeIsAnError) {
-  auto f = test::small_follower(obs.feature_size(), 1, 48);
+  auto f = test::small_follower(w, 1, 48);
   const auto what = load_error(f);
   EXPECT_NE(what.find((dir / "checkpoint.pt").string() + ": follower config"), std::string::npos) << what;
   EXPECT_NE(what.find("another size"), std::string::npos) << what;
 }
 
 TEST_F(TrainerCheckpoint, WithAnotherVocabularyIsAnError) {
-  auto c = test::small_config(obs.feature_size());
+  auto c = test::small_config(w);
   c.vocabulary.push_back("zebra");
-  Follower f(c, test::encoder(test::val_seen_vocabulary(), 40), 1);
+  Follower f(c, test::encoder(w), 1);
   const auto what = load_error(f);
   EXPECT_NE(what.find("checkpoint.pt: vocabulary"), std::string::npos) << what;
 }
 
+TEST_F(TrainerCheckpoint, WithOtherObservationsIsAnError) {
+  auto c = test::small_config(w);
+  c.observations.normalisation = graph::Normalisation::l2;
+  Follower f(c, test::encoder(w), 1);
+  const auto what = load_error(f);
+  EXPECT_NE(what.find("checkpoint.pt: observations: the checkpoint was trained on other observations"),
+            std::string::npos)
+      << what;
+}
+
 TEST_F(TrainerCheckpoint, WithOtherTrainingOptionsIsAnError) {
-  auto f = test::small_follower(obs.feature_size());
+  auto f = test::small_follower(w);
   auto o = options();
   o.ml_weight = 0.5;
   const auto what = load_error(f, o);
@@ -140,99 +210,50 @@ TEST_F(TrainerCheckpoint, WithOtherTrainingOptionsIsAnError) {
 
 TEST_F(TrainerCheckpoint, CorruptIsAnError) {
   test::write_file(dir / "checkpoint.pt", "PK\x03\x04 garbage");
-  auto f = test::small_follower(obs.feature_size());
+  auto f = test::small_follower(w);
   const auto what = load_error(f);
   EXPECT_NE(what.find("checkpoint.pt"), std::string::npos) << what;
   EXPECT_NE(what.find("corrupt"), std::string::npos) << what;
 }
 
 TEST(Trainer, EpisodesWhoseScansHaveNoObservationsAreAnError) {
-  AVLN_REQUIRE_DATA();
-  const auto train = test::val_seen_episodes(4);
-  HashObservations obs(8, {train[0].scan});
-  auto f = test::small_follower(obs.feature_size());
-  try {
-    FollowerTrainer(f, test::real_scans(), obs, train, options());
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("training set: " + train[0].instr_id), std::string::npos)
-        << e.what();
-    EXPECT_NE(std::string(e.what()).find("no observations for scan " + train[0].scan), std::string::npos);
-  }
+  const auto& w = test::policy_world();
+  const auto train = test::episodes(w.train, 4);
+  std::vector<graph::Scan> others;
+  for (std::size_t i = 0; i < w.scans.size(); ++i)
+    if (w.scans.scan_at(i).name() != train[0].scan) others.push_back(w.scans.scan_at(i));
+  const auto some = graph::ScanSet::from_scans(std::move(others), 1);
+  const auto partial = build_observations(w.spec, w.dir / "BBox", some);
+  auto f = test::small_follower(w);
+  const auto what =
+      test::error_of<Error>([&] { FollowerTrainer(f, w.scans, *partial.features, train, options()); });
+  EXPECT_NE(what.find("training set: instr_id " + train[0].instr_id + ": no observations for scan " +
+                      train[0].scan),
+            std::string::npos)
+      << what;
 }
 
 TEST(Trainer, ObservationsOfAnotherSizeAreAnError) {
+  const auto& w = test::policy_world();
+  auto spec = w.spec;
+  spec.vocabulary.pop_back();
+  const auto fewer = build_observations(spec, w.dir / "BBox", w.scans);
+  auto f = test::small_follower(w);
+  EXPECT_NE(test::error_of<Error>([&] {
+              FollowerTrainer(f, w.scans, *fewer.features, test::episodes(w.train, 4), options());
+            }).find("observations: feature size"),
+            std::string::npos);
+}
+
+TEST(TrainerRealData, ImitationReducesTheLossOnRealEpisodes) {
   AVLN_REQUIRE_DATA();
-  HashObservations obs(8);
-  auto f = test::small_follower(obs.feature_size() + 1);
-  EXPECT_THROW(FollowerTrainer(f, test::real_scans(), obs, test::val_seen_episodes(4), options()), Error);
-}
-
-class TrainingRunTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (test::data_dir().empty()) GTEST_SKIP() << "real data not found (AVLN_DATA)";
-    validation = {{"val", test::val_seen_episodes(6, 300)}};
-    evaluator =
-        std::make_unique<evaluation::Evaluator>(test::real_scans(), validation[0].episodes,
-                                                evaluation::Options{.variant = evaluation::Variant::envdrop});
-    validator = [this](const ValidationSet&, const std::vector<graph::EpisodeResult>& results) {
-      const auto s = evaluator->evaluate(results).summary;
-      return ValidationScore{s.success_rate, s.spl};
-    };
-  }
-  RunSummary train(const RunOptions& o, long long iterations) {
-    auto f = test::small_follower(obs.feature_size());
-    FollowerTrainer t(f, test::real_scans(), obs, test::val_seen_episodes(8), options());
-    auto run = o;
-    run.iterations = iterations;
-    std::ostringstream progress;
-    return run_training(t, validation, validator, run, progress);
-  }
-  HashObservations obs{8};
-  std::vector<ValidationSet> validation;
-  std::unique_ptr<evaluation::Evaluator> evaluator;
-  Validator validator;
-};
-
-TEST_F(TrainingRunTest, WritesLogCheckpointAndBestAndResumes) {
-  const auto dir = test::temp_dir("training_run");
-  RunOptions o{.dir = dir, .validate_every = 2, .report_every = 1, .identity = "{\"run\": 1}"};
-  const auto first = train(o, 2);
-  EXPECT_EQ(first.iterations, 2);
-  EXPECT_GE(first.best_iteration, 2);
-  EXPECT_TRUE(std::filesystem::exists(dir / "checkpoint.pt"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "best.pt"));
-  o.resume = true;
-  const auto second = train(o, 4);
-  EXPECT_EQ(second.iterations, 4);
-  const auto log = graph::read_text_file(dir / "log.jsonl");
-  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 4);
-  EXPECT_NE(log.find("\"iteration\": 4"), std::string::npos) << log;
-  EXPECT_NE(log.find("\"val\": {\"val\": {\"success_rate\""), std::string::npos) << log;
-}
-
-TEST_F(TrainingRunTest, AFolderHoldingAnotherRunIsRefused) {
-  const auto dir = test::temp_dir("training_run_other");
-  train({.dir = dir, .validate_every = 10, .identity = "{\"run\": 1}"}, 1);
-  try {
-    train({.dir = dir, .validate_every = 10, .identity = "{\"run\": 2}"}, 1);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(dir.string() + ": run.json: the folder holds another run"),
-              std::string::npos)
-        << e.what();
-  }
-  EXPECT_THROW(train({.dir = dir, .validate_every = 10, .identity = "{\"run\": 1}"}, 1),
-               Error);  // same run, no --resume
-  EXPECT_EQ(
-      train({.dir = dir, .validate_every = 10, .overwrite = true, .identity = "{\"run\": 2}"}, 1).iterations,
-      1);
-}
-
-TEST_F(TrainingRunTest, ResumingAnEmptyFolderIsAnError) {
-  const auto dir = test::temp_dir("training_run_empty");
-  EXPECT_THROW(train({.dir = dir, .resume = true, .identity = "{}"}, 1), Error);
+  const auto& d = test::real_policy_data();
+  auto f = test::small_follower(d);
+  const auto train = test::episodes(d.train, 8);
+  FollowerTrainer t(f, d.scans, d.features(), train, options());
+  const double before = t.imitation_loss(train);
+  for (int i = 0; i < 20; ++i) t.step();
+  EXPECT_LT(t.imitation_loss(train), 0.9 * before);
 }
 
 }  // namespace

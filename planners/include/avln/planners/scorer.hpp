@@ -5,7 +5,18 @@
 //
 // A scorer may keep recurrent state per episode (e.g. an instruction encoding): begin() opens a
 // batch, score() is called once per lock-step step with the episodes still running, end() closes it.
-// Plain C++/Eigen types only: learned scorers (policy/) implement this without exposing libtorch.
+// reorder() copies, forks and drops that state between steps (beam search: several hypotheses of one
+// episode grow from one recurrent state). Plain C++/Eigen types only: learned scorers (policy/)
+// implement this without exposing libtorch.
+//
+// Slots. begin(episodes) opens slots 0..N-1, slot i = episodes[i] at its start. reorder(parents) then
+// replaces the slots with M = parents.size() new ones: new slot i holds a copy of what old slot
+// parents[i] held (parents may repeat a slot: a fork; may leave slots out: they are dropped; M may be
+// smaller or larger than the current count, 0 included). After it, score() takes observations whose
+// `slot` is a new slot (0..M-1, each at most once per call, any subset) and whose `episode` is the
+// episode of the slot's origin; the scorer carries on each slot exactly as the parent would have, so
+// a forked slot that sees the observations of a path gives the logits a fresh run along that path
+// would give (same batch at begin()). Navigator::run never calls reorder(): its slots are begin()'s.
 #pragma once
 
 #include <Eigen/Core>
@@ -56,8 +67,15 @@ class Scorer {
   // One lock-step step for the episodes still running (ascending slots). Writes logits[j] (size K_j+1,
   // STOP last) for observations[j]; -infinity marks an action the scorer rules out.
   virtual void score(std::span<const StepObservation> observations, std::vector<Logits>& logits) = 0;
+  // Replaces the slots by copies of parents[i] (see "Slots" above); the next score() uses the new
+  // slots. Throws planners::Error ("scorer", "parent <p>") for a parent that is not a current slot.
+  virtual void reorder(std::span<const std::size_t> parents) = 0;
   // Closes the batch.
   virtual void end() {}
+
+ protected:
+  // Throws unless every parent is below `slots` (the number of current slots).
+  static void check_parents(std::span<const std::size_t> parents, std::size_t slots);
 };
 
 // Logit 0 for the teacher action, -infinity elsewhere. Needs episodes with goals.
@@ -65,24 +83,36 @@ class TeacherScorer final : public Scorer {
  public:
   void begin(std::span<const graph::Episode> episodes) override;
   void score(std::span<const StepObservation> observations, std::vector<Logits>& logits) override;
+  void reorder(std::span<const std::size_t> parents) override;
+
+ private:
+  std::size_t slots_ = 0;
 };
 
 // Equal logits for every candidate and STOP.
 class UniformScorer final : public Scorer {
  public:
-  void begin(std::span<const graph::Episode>) override {}
+  void begin(std::span<const graph::Episode> episodes) override { slots_ = episodes.size(); }
   void score(std::span<const StepObservation> observations, std::vector<Logits>& logits) override;
-};
-
-// Independent uniform [0, 1) logits from a seeded std::mt19937_64; the same seed gives the same logits.
-class RandomScorer final : public Scorer {
- public:
-  explicit RandomScorer(std::uint64_t seed) : rng_(seed) {}
-  void begin(std::span<const graph::Episode>) override {}
-  void score(std::span<const StepObservation> observations, std::vector<Logits>& logits) override;
+  void reorder(std::span<const std::size_t> parents) override;
 
  private:
-  std::mt19937_64 rng_;
+  std::size_t slots_ = 0;
+};
+
+// Independent uniform [0, 1) logits. Each slot draws from its own std::mt19937_64, seeded at begin()
+// from the seed and the episode's instr_id: an episode gets the same logits for the same seed
+// whatever its batch and position, and a forked slot continues its parent's stream.
+class RandomScorer final : public Scorer {
+ public:
+  explicit RandomScorer(std::uint64_t seed) : seed_(seed) {}
+  void begin(std::span<const graph::Episode> episodes) override;
+  void score(std::span<const StepObservation> observations, std::vector<Logits>& logits) override;
+  void reorder(std::span<const std::size_t> parents) override;
+
+ private:
+  std::uint64_t seed_;
+  std::vector<std::mt19937_64> rngs_;  // per slot
 };
 
 // Uniform double in [0, 1) from the top 53 bits (the same on every standard library).

@@ -1,12 +1,19 @@
-// The EnvDrop follower (active-vln-reference section 2) as a planners::Scorer: a BiLSTM instruction
-// encoder, an attention LSTM decoder over the panorama and the instruction, and candidate logits
-// (STOP = the zero feature, so its logit is 0). libtorch stays behind the pimpl.
-// Usage: avln::policy::Follower f({.vocabulary = words, .feature_size = obs.feature_size()}, encode, 1);
-//        avln::planners::Navigator nav(scans, f, {.choice = Choice::argmax}, &obs);
+// The EnvDrop follower as a planners::Scorer: a BiLSTM instruction encoder, an attention LSTM decoder
+// over the panorama and the instruction, and candidate logits (STOP = the zero feature, so its logit
+// is 0). libtorch stays behind the pimpl.
+// Usage: auto obs = avln::policy::build_observations(spec, "data/BBox", scans);
+//        avln::policy::Follower f({.vocabulary = words, .feature_size = obs.features->feature_size(),
+//                                  .observations = spec}, encode, 1);
+//        avln::planners::Navigator nav(scans, f, {.choice = Choice::argmax}, obs.features.get());
 //        f.save("model.pt");  auto g = avln::policy::Follower::load("model.pt", encode);
+//
+// Threads: one Follower serves one thread at a time (score() updates its batch state); distinct
+// Followers may run on distinct threads. Checkpoint entries: "avln/format", "avln/kind" = "follower",
+// "avln/observations" (the spec), "follower/config", "follower/vocabulary", "follower/<parameter>".
 #pragma once
 
 #include <avln/planners/scorer.hpp>
+#include <avln/policy/observation_spec.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -15,6 +22,10 @@
 #include <vector>
 
 namespace avln::policy {
+
+namespace detail {
+struct FollowerAccess;  // the training code of this layer (policy/src)
+}
 
 struct FollowerConfig {
   std::vector<std::string> vocabulary;  // token list, index = id (<PAD> = 0); its size is the vocab size
@@ -26,14 +37,14 @@ struct FollowerConfig {
   double dropout = 0.5;
   double feature_dropout = 0.4;
   int max_instruction_length = 80;  // maxInput, tokens including <BOS> and <EOS>
-  std::string observations;         // the caller's description of the features (stored, compared on resume)
+  ObservationSpec observations;     // what the features are (stored with the weights, compared on resume)
 
   bool operator==(const FollowerConfig&) const = default;
   // One-line JSON of the sizes (every field but the vocabulary and the observations), and its inverse
   // (throws policy::Error naming `source`).
   std::string to_json() const;
   static FollowerConfig from_json(const std::string& json, std::vector<std::string> vocabulary,
-                                  std::string observations, const std::string& source);
+                                  ObservationSpec observations, const std::string& source);
 };
 
 // Token ids of an instruction ([<BOS>] + words + [<EOS>], padded with 0 or not), at most
@@ -42,7 +53,8 @@ using InstructionEncoder = std::function<std::vector<std::int64_t>(const std::st
 
 class Follower final : public planners::Scorer {
  public:
-  // `seed` initialises the parameters (torch's global generator is seeded with it).
+  // `seed` initialises the parameters. libtorch's global generator is used for that and restored
+  // afterwards (not safe while another thread draws from it).
   Follower(FollowerConfig config, InstructionEncoder encode, std::uint64_t seed);
   ~Follower() override;
   Follower(Follower&&) noexcept;
@@ -55,26 +67,27 @@ class Follower final : public planners::Scorer {
   std::size_t parameter_count() const;
 
   bool needs_features() const override { return true; }
-  // Throws policy::Error for an instruction that encodes to fewer than 3 tokens or ids out of range.
+  // Throws policy::Error("", "instr_id <id>", ...) for an instruction that encodes to fewer than 3
+  // tokens or ids out of range.
   void begin(std::span<const graph::Episode> episodes) override;
-  // Throws policy::Error when a feature row has the wrong number of columns.
+  // Throws policy::Error("", "instr_id <id>", ...) when a feature row has the wrong number of columns.
   void score(std::span<const planners::StepObservation> observations,
              std::vector<planners::Logits>& logits) override;
+  // Copies the recurrent state (instruction context, h~, c) of the parent slots; see planners::Scorer.
+  // Throws policy::Error while the trainer records this follower's steps.
+  void reorder(std::span<const std::size_t> parents) override;
   void end() override;
 
-  // Parameters only, with the config and vocabulary, written atomically.
+  // Parameters only, with the config, vocabulary and observation spec, written atomically.
   void save(const std::filesystem::path& file) const;
-  // Throws policy::Error naming the file for a corrupt file or parameters of the wrong shape.
+  // Throws policy::Error naming the file for a corrupt file, another checkpoint kind or format, or
+  // parameters of the wrong shape.
   static Follower load(const std::filesystem::path& file, InstructionEncoder encode);
 
-  // Sets the libtorch CPU threads and glibc malloc's thresholds (dependencies.md section 5: big freed
-  // tensor buffers are kept instead of being returned to the OS). Call once at start-up.
-  static void configure_runtime(int threads);
-
   struct Impl;
-  Impl& impl() noexcept { return *impl_; }  // for the training code of this layer
 
  private:
+  friend struct detail::FollowerAccess;
   std::unique_ptr<Impl> impl_;
 };
 

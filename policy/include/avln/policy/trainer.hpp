@@ -2,19 +2,28 @@
 // sampled rollouts (discount 0.9, critic, entropy 0.01), or their mixture, with Adam and gradient
 // clipping; checkpoints that resume bit-exactly (model, optimizer, RNG states, data order, iteration).
 // Usage: avln::policy::FollowerTrainer t(follower, scans, observations, train_episodes, options);
-//        for (int i = 0; i < 100; ++i) auto losses = t.step();
+//        for (int i = 0; i < 100; ++i) t.step();
 //        t.save_checkpoint("run/checkpoint.pt");
 //
 // Per iteration (active-vln-reference 5.2, 5.3, 5.9): 'teacher' = one teacher-forced rollout, loss =
 // sum_t CE(logits_t, teacher_t) / B; 'sample' = one sampled rollout, A2C loss
-// sum_t [-log pi(a_t) A_t + 0.5 (R_t - V(h_t))^2 - 0.01 H(pi_t)] / (number of steps), R_t = r_t + 0.9 R_{t+1},
-// A_t = R_t - V(h_t) detached, critic on the LSTM output h_t; 'mix' = ml_weight * IL + A2C on the same
-// batch, one Adam step. Rewards: paper = d_t - d_{t+1} per move, +-3 at STOP within / outside the success
-// distance; envdrop = sign(d_t - d_{t+1}) (0 for an unchanged distance, where EnvDrop raises), +-2.
+// sum_t [-log pi(a_t) A_t + 0.5 (R_t - V(h_t))^2 - 0.01 H(pi_t)] / (number of steps), R_t = r_t + 0.9
+// R_{t+1}, A_t = R_t - V(h_t) detached, critic on the LSTM output h_t; 'mix' = ml_weight * IL + A2C on the
+// same batch, one Adam step. Rewards: paper = d_t - d_{t+1} per move, +-3 at STOP within / outside the
+// success distance; envdrop = sign(d_t - d_{t+1}) (0 for an unchanged distance, where EnvDrop raises), +-2.
 // Deviation: an episode cut by the step limit bootstraps its return with 0, not with the critic's
-// value of one extra decoder step. Dropout draws from torch's global generator, seeded by options.seed.
+// value of one extra decoder step.
+//
+// Randomness: the data order, the sampled actions and dropout follow options.seed only. Dropout runs
+// on the trainer's own generator stream: during step() it is swapped into libtorch's global generator
+// and swapped out afterwards, so the global stream is left as it was (do not draw from libtorch's
+// global generator on other threads during step()).
+// Lifetimes and threads: the trainer keeps references to the follower, the scans and the observations
+// (temporaries are refused at compile time); they must outlive it. One thread at a time per trainer.
 #pragma once
 
+#include <array>
+#include <avln/graph/enum_names.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/observation_source.hpp>
 #include <avln/policy/follower.hpp>
@@ -26,12 +35,31 @@
 
 namespace avln::policy {
 
-enum class Feedback {
-  teacher,
-  sample,
-  mix
-};                                         // IL only | A2C only | ml_weight * IL + A2C (EnvDrop's "sample")
-enum class RewardKind { paper, envdrop };  // distance change, +-3 at STOP | sign of it, +-2 at STOP
+// IL only | A2C only | ml_weight * IL + A2C (EnvDrop's "sample").
+enum class Feedback { teacher, sample, mix };
+// Distance change, +-3 at STOP | sign of it, +-2 at STOP.
+enum class RewardKind { paper, envdrop };
+
+}  // namespace avln::policy
+
+template <>
+struct avln::EnumNames<avln::policy::Feedback> {
+  static constexpr std::array<std::pair<avln::policy::Feedback, std::string_view>, 3> table{
+      {{avln::policy::Feedback::teacher, "teacher"},
+       {avln::policy::Feedback::sample, "sample"},
+       {avln::policy::Feedback::mix, "mix"}}};
+};
+template <>
+struct avln::EnumNames<avln::policy::RewardKind> {
+  static constexpr std::array<std::pair<avln::policy::RewardKind, std::string_view>, 2> table{
+      {{avln::policy::RewardKind::paper, "paper"}, {avln::policy::RewardKind::envdrop, "envdrop"}}};
+};
+
+namespace avln::policy {
+
+// Default learning rate of the library and of `avln train follower --lr`: 1e-3, what the small
+// followers trained on CPUs here use (EnvDrop's 1e-4 suits its 512-unit GPU models and long runs).
+inline constexpr double kDefaultLearningRate = 1e-3;
 
 struct TrainOptions {
   int batch = 16;
@@ -39,7 +67,7 @@ struct TrainOptions {
   Feedback feedback = Feedback::mix;
   double ml_weight = 0.2;
   RewardKind reward = RewardKind::paper;
-  double learning_rate = 1e-4;
+  double learning_rate = kDefaultLearningRate;
   double gradient_clip = 40;  // max gradient norm, per module (encoder, decoder, critic)
   double gamma = 0.9;
   double entropy_weight = 0.01;
@@ -47,6 +75,8 @@ struct TrainOptions {
   int max_steps = 35;
 
   bool operator==(const TrainOptions&) const = default;
+  // One-line JSON of every field (the seed as an unsigned integer), and its inverse (throws
+  // policy::Error naming `source` for a missing or bad field).
   std::string to_json() const;
   static TrainOptions from_json(const std::string& json, const std::string& source);
 };
@@ -57,8 +87,8 @@ struct IterationLosses {
   double total = 0;      // what was minimised
 };
 
-// Throws policy::Error("<source>", instr_id, ...) for an episode whose scan or start is unknown or has
-// no observations.
+// Throws policy::Error(source, "instr_id <id>", ...) for an episode whose scan or start is unknown or
+// has no observations.
 void check_observations(const graph::ScanSet& scans, const planners::ObservationSource& observations,
                         std::span<const graph::Episode> episodes, const std::string& source);
 
@@ -69,9 +99,15 @@ class FollowerTrainer {
   FollowerTrainer(Follower& follower, const graph::ScanSet& scans,
                   const planners::ObservationSource& observations, std::vector<graph::Episode> train,
                   TrainOptions options);
+  FollowerTrainer(Follower&, const graph::ScanSet&&, const planners::ObservationSource&,
+                  std::vector<graph::Episode>, TrainOptions) = delete;
+  FollowerTrainer(Follower&, const graph::ScanSet&, const planners::ObservationSource&&,
+                  std::vector<graph::Episode>, TrainOptions) = delete;
   ~FollowerTrainer();
 
-  // One iteration: the rollouts of options.feedback on the next batch, one optimizer step.
+  // One iteration: the rollouts of options.feedback on the next batch, one optimizer step. On an
+  // exception (e.g. a bad observation) nothing changes: the follower is back in its previous mode,
+  // no records are kept, the data order and iteration are as before.
   IterationLosses step();
   // Imitation loss of a batch under teacher forcing, in evaluation mode, without training.
   double imitation_loss(std::span<const graph::Episode> episodes);

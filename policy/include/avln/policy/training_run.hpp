@@ -1,7 +1,10 @@
 // A training run in a folder: iterations of a FollowerTrainer with progress on a stream, one JSON line
-// per report in log.jsonl, validation every N iterations on each validation set, the latest
-// checkpoint (checkpoint.pt, resumable) and the best follower by success rate (best.pt), all written
-// atomically. A folder holding a different run is refused unless overwriting.
+// per report appended to log.jsonl (whole lines, flushed), validation every N iterations on each
+// validation set, the latest checkpoint (checkpoint.pt, resumable, written after the report line of
+// its iteration) and the best follower by success rate (best.pt); checkpoints and run.json are
+// written atomically. A folder holding a different run is refused unless overwriting. Resuming loads
+// checkpoint.pt and drops the log lines of later iterations (and a cut-short last line), so the log
+// then reads as if the run had not been interrupted.
 // Usage: avln::policy::run_training(trainer, {{"val_seen", episodes}}, validator,
 //                                   {.dir = "runs/a", .iterations = 2000, .identity = json}, std::cout);
 #pragma once
@@ -33,9 +36,9 @@ using Validator =
 
 struct RunOptions {
   std::filesystem::path dir;
-  long long iterations = 1000;  // total, counting those of a resumed run
-  long long validate_every = 100;
-  long long report_every = 10;
+  long long iterations = 1000;     // total, counting those of a resumed run
+  long long validate_every = 100;  // >= 1 (and at the last iteration)
+  long long report_every = 10;     // >= 1 (and at every validation and the last iteration)
   std::size_t validation_batch = 64;
   bool resume = false;
   bool overwrite = false;
@@ -50,11 +53,13 @@ struct RunSummary {
 };
 
 // Throws policy::Error naming the folder when it holds another run (or any run, without resume or
-// overwrite), or when resuming without a checkpoint. Best = highest SR on the first validation set.
+// overwrite), when resuming without run.json or without checkpoint.pt, or for validate_every,
+// report_every or validation_batch below 1. Best = highest SR on the first validation set.
 RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSet>& validation,
                         const Validator& validator, const RunOptions& options, std::ostream& progress);
 
-// The argmax trajectories of the follower on `episodes` (evaluation mode).
+// The argmax trajectories of the follower on `episodes` (evaluation mode; the follower's mode is
+// restored afterwards, exceptions included).
 std::vector<graph::EpisodeResult> run_follower(Follower& follower, const graph::ScanSet& scans,
                                                const planners::ObservationSource& observations,
                                                std::span<const graph::Episode> episodes, std::size_t batch,

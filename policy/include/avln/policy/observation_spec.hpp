@@ -1,0 +1,57 @@
+// What a learned model observes, stored in its checkpoint so that every later run rebuilds exactly the
+// features it was trained on: the kind of observations and every option of their encoding.
+// Usage: auto spec = avln::policy::ObservationSpec::from_data("data/BBox", scans, train_scans, 5);
+//        auto obs = avln::policy::build_observations(spec, "data/BBox", scans);  // *obs.features
+//        auto again = avln::policy::ObservationSpec::from_json(spec.to_json(), "model.pt");
+//
+// JSON (one object, every field required, no other field):
+//   {"kind": "objects", "weight": "area_fraction" | "binary", "normalisation": "none" | "l1" | "l2",
+//    "hash_dims": 0, "allow_missing": false, "angle_size": 128, "vocabulary": ["chair", ...]}
+// Later encoders add their options as further fields (and a new kind where they are not object
+// annotations); from_json then reads them too.
+#pragma once
+
+#include <avln/graph/object_observations.hpp>
+#include <avln/graph/panorama.hpp>
+#include <avln/planners/observation_features.hpp>
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace avln::policy {
+
+enum class ObservationKind { objects };  // REVERIE object annotations (graph::ObjectObservations)
+
+struct ObservationSpec {
+  ObservationKind kind = ObservationKind::objects;
+  graph::ObjectWeight weight = graph::ObjectWeight::area_fraction;
+  graph::Normalisation normalisation = graph::Normalisation::l1;
+  std::size_t hash_dims = 0;                  // > 0: hashed dimensions instead of the vocabulary
+  bool allow_missing = false;                 // a viewpoint without a BBox file gets zeros
+  int angle_size = graph::kAngleFeatureSize;  // angle columns after the visual ones
+  std::vector<std::string> vocabulary;        // object words = visual dimensions (empty with hash_dims)
+
+  bool operator==(const ObservationSpec&) const = default;
+  std::string to_json() const;
+  // Throws policy::Error(source, "observations <field>", ...) for a missing, unknown or bad field.
+  static ObservationSpec from_json(const std::string& json, const std::string& source);
+  // The default encoding with the vocabulary of the BBox files of `vocabulary_scans` (words of at
+  // least `min_count` object entries). Throws when no word is frequent enough.
+  static ObservationSpec from_data(const std::filesystem::path& bbox, const graph::ScanSet& scans,
+                                   const std::vector<std::string>& vocabulary_scans, std::size_t min_count);
+  // The graph encoding this spec describes.
+  graph::ObjectEncoding encoding() const;
+};
+
+// The observations of a spec over the scans of `scans`: the annotations and the navigator's source
+// over them (features keeps a pointer to objects: move the struct, do not copy it apart).
+struct BuiltObservations {
+  std::unique_ptr<graph::ObjectObservations> objects;
+  std::unique_ptr<planners::ObservationFeatures> features;
+};
+BuiltObservations build_observations(const ObservationSpec& spec, const std::filesystem::path& bbox,
+                                     const graph::ScanSet& scans);
+
+}  // namespace avln::policy

@@ -1,0 +1,86 @@
+// Private to policy/src: the follower's network and batch state, and the recorder through which its
+// trainer receives the per-step tensors of a rollout (Follower::score records into an attached
+// StepRecorder; nothing is recorded otherwise).
+// Usage: StepRecorder recorder;  RecordingScope scope(follower, recorder, true);  nav.run(batch);
+//        recorder.steps[t].logits ...  // while the scope lives
+#pragma once
+
+#include <avln/policy/follower.hpp>
+#include <string>
+#include <vector>
+
+#include "torch_modules.hpp"
+
+namespace avln::policy::detail {
+
+// Encoder, decoder and the A2C critic, saved under "follower/encoder...", "follower/decoder...",
+// "follower/critic...".
+struct FollowerNetImpl : torch::nn::Module {
+  explicit FollowerNetImpl(const FollowerConfig& c);
+  InstructionEncoderModule encoder{nullptr};
+  AttentionDecoder decoder{nullptr};
+  torch::nn::Sequential critic{nullptr};
+  // Critic value of h (A x H) -> A.
+  torch::Tensor value(const torch::Tensor& h) { return critic->forward(h).squeeze(1); }
+};
+TORCH_MODULE(FollowerNet);
+
+// The tensors of one scored step, for the running slots of that step (in observation order).
+struct StepRecord {
+  torch::Tensor slots;   // A (int64)
+  torch::Tensor logits;  // A x C, padding = -inf; with autograd history
+  torch::Tensor h;       // A x H decoder LSTM output (critic input)
+};
+
+struct StepRecorder {
+  bool keep_graph = true;  // false: records without autograd history (evaluation losses)
+  std::vector<StepRecord> steps;
+};
+
+// What the trainer may reach of a Follower.
+struct FollowerAccess {
+  static FollowerNet& net(Follower& follower);
+  static const Follower::Impl& impl(const Follower& follower);
+  // Attaches (or with nullptr detaches) the recorder that score() appends to; while attached, begin()
+  // and score() keep the autograd graph.
+  static void attach(Follower& follower, StepRecorder* recorder);
+};
+
+class CheckpointWriter;
+class CheckpointReader;
+// The follower's entries of a checkpoint ("follower/config", "follower/vocabulary", parameters).
+void write_follower(CheckpointWriter& writer, const Follower& follower);
+// The stored config (with the reader's observation spec), checked; parameters are read separately
+// (reader.modules({{"follower", net}})).
+FollowerConfig read_follower_config(CheckpointReader& reader);
+
+// Attaches a recorder and sets the training mode for its lifetime; on destruction (exceptions
+// included) detaches it, clears its records and restores the previous mode.
+class RecordingScope {
+ public:
+  RecordingScope(Follower& follower, StepRecorder& recorder, bool training);
+  ~RecordingScope();
+  RecordingScope(const RecordingScope&) = delete;
+  RecordingScope& operator=(const RecordingScope&) = delete;
+
+ private:
+  Follower& follower_;
+  StepRecorder& recorder_;
+  bool was_training_;
+};
+
+}  // namespace avln::policy::detail
+
+namespace avln::policy {
+
+struct Follower::Impl {
+  FollowerConfig config;
+  InstructionEncoder encode;
+  detail::FollowerNet net{nullptr};
+  detail::StepRecorder* recorder = nullptr;
+  // Batch state, one row per slot.
+  torch::Tensor ctx, lang_mask, h_tilde, c;
+  std::vector<std::string> instr_ids;
+};
+
+}  // namespace avln::policy

@@ -1,0 +1,283 @@
+// FollowerTrainer: batches, rollouts through the recorder, the optimizer step, resumable checkpoints.
+#include <avln/detail/json.hpp>
+#include <avln/planners/navigator.hpp>
+#include <avln/planners/seeded_random.hpp>
+#include <avln/policy/error.hpp>
+#include <avln/policy/trainer.hpp>
+#include <sstream>
+
+#include "checkpoint.hpp"
+#include "follower_internal.hpp"
+#include "losses.hpp"
+
+namespace avln::policy {
+
+void check_observations(const graph::ScanSet& scans, const planners::ObservationSource& observations,
+                        std::span<const graph::Episode> episodes, const std::string& source) {
+  for (const auto& e : episodes) {
+    const std::string item = "instr_id " + e.instr_id;
+    if (!scans.contains(e.scan)) throw Error(source, item, "unknown scan " + e.scan);
+    const auto& scan = scans.scan(e.scan);
+    const auto start = scan.find(e.start());
+    if (!start) throw Error(source, item, "unknown viewpoint " + e.start());
+    if (!observations.has(scan, *start))
+      throw Error(source, item, "no observations for scan " + e.scan + " (viewpoint " + e.start() + ")");
+  }
+}
+
+std::string TrainOptions::to_json() const {
+  avln::detail::JsonWriter w;
+  w.raw("{").key("batch").num(batch).raw(",").key("seed").num(seed).raw(",");
+  w.key("feedback").str(enum_name(feedback)).raw(",").key("ml_weight").num(ml_weight).raw(",");
+  w.key("reward").str(enum_name(reward)).raw(",").key("learning_rate").num(learning_rate).raw(",");
+  w.key("gradient_clip").num(gradient_clip).raw(",").key("gamma").num(gamma).raw(",");
+  w.key("entropy_weight").num(entropy_weight).raw(",").key("success_distance").num(success_distance).raw(",");
+  w.key("max_steps").num(max_steps).raw("}");
+  return w.take();
+}
+
+TrainOptions TrainOptions::from_json(const std::string& json, const std::string& source) {
+  simdjson::dom::parser parser;
+  const auto obj =
+      avln::detail::object<Error>(avln::detail::parse_json<Error>(parser, json, source), source, "options");
+  auto field = [&](const char* key) { return avln::detail::field<Error>(obj, key, source, "options"); };
+  auto item = [](const char* key) { return std::string("options ") + key; };
+  auto number = [&](const char* key) { return avln::detail::number<Error>(field(key), source, item(key)); };
+  auto integer = [&](const char* key) {
+    return static_cast<int>(avln::detail::integer<Error>(field(key), source, item(key)));
+  };
+  auto text = [&](const char* key) { return avln::detail::string<Error>(field(key), source, item(key)); };
+  auto choice = [&]<class E>(const char* key, E) {
+    const auto name = text(key);
+    const auto value = parse_enum<E>(name);
+    if (!value) throw Error(source, item(key), "unknown '" + name + "' (expected " + enum_choices<E>() + ")");
+    return *value;
+  };
+  TrainOptions o;
+  o.batch = integer("batch");
+  if (field("seed").get(o.seed)) throw Error(source, item("seed"), "expected an unsigned 64-bit integer");
+  o.feedback = choice("feedback", Feedback{});
+  o.ml_weight = number("ml_weight");
+  o.reward = choice("reward", RewardKind{});
+  o.learning_rate = number("learning_rate");
+  o.gradient_clip = number("gradient_clip");
+  o.gamma = number("gamma");
+  o.entropy_weight = number("entropy_weight");
+  o.success_distance = number("success_distance");
+  o.max_steps = integer("max_steps");
+  return o;
+}
+
+struct FollowerTrainer::State {
+  Follower* follower;
+  const graph::ScanSet* scans;
+  const planners::ObservationSource* observations;
+  std::vector<graph::Episode> train;
+  TrainOptions options;
+  std::unique_ptr<torch::optim::Adam> adam;
+  std::mt19937_64 data_rng;
+  std::vector<std::int64_t> order;  // shuffled episode indices of the current pass
+  std::size_t position = 0;
+  long long iteration = 0;
+  torch::Tensor dropout_rng;  // the trainer's generator stream (GeneratorStreamScope)
+  detail::StepRecorder recorder;
+
+  std::vector<graph::Episode> next_batch() {
+    std::vector<graph::Episode> batch;
+    while (batch.size() < static_cast<std::size_t>(options.batch)) {
+      if (position == order.size()) {  // new pass: Fisher-Yates with our own bounded draw
+        order.resize(train.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int64_t>(i);
+        for (std::size_t i = order.size(); i > 1; --i)
+          std::swap(order[i - 1], order[planners::uniform_below(data_rng, i)]);
+        position = 0;
+      }
+      batch.push_back(train[static_cast<std::size_t>(order[position++])]);
+    }
+    return batch;
+  }
+
+  // One rollout; the follower's tensors land in `recorder` (attached by the caller's scope).
+  std::vector<detail::StepTargets> rollout(std::span<const graph::Episode> batch, planners::Choice choice,
+                                           std::uint64_t seed) {
+    detail::RolloutTargets targets(*scans, options);
+    planners::Navigator nav(*scans, *follower,
+                            {.choice = choice, .max_steps = options.max_steps, .seed = seed}, observations);
+    nav.run(batch, &targets);
+    return std::move(targets.steps);
+  }
+};
+
+FollowerTrainer::FollowerTrainer(Follower& follower, const graph::ScanSet& scans,
+                                 const planners::ObservationSource& observations,
+                                 std::vector<graph::Episode> train, TrainOptions options)
+    : state_(std::make_unique<State>()) {
+  if (train.empty()) throw Error("", "training set", "has no episodes");
+  for (const auto& e : train)
+    if (!e.has_goal())
+      throw Error("training set", "instr_id " + e.instr_id, "training needs episodes with goals");
+  if (options.batch < 1) throw Error("", "batch", "must be positive");
+  check_observations(scans, observations, train, "training set");
+  if (observations.feature_size() != follower.config().feature_size)
+    throw Error("", "observations",
+                "feature size " + std::to_string(observations.feature_size()) +
+                    " differs from the follower's " + std::to_string(follower.config().feature_size));
+  auto& s = *state_;
+  s.follower = &follower;
+  s.scans = &scans;
+  s.observations = &observations;
+  s.train = std::move(train);
+  s.options = options;
+  s.data_rng.seed(options.seed);
+  s.dropout_rng = detail::seeded_generator_state(options.seed);
+  s.adam = std::make_unique<torch::optim::Adam>(detail::FollowerAccess::net(follower)->parameters(),
+                                                torch::optim::AdamOptions(options.learning_rate));
+}
+
+FollowerTrainer::~FollowerTrainer() = default;
+long long FollowerTrainer::iteration() const noexcept { return state_->iteration; }
+const TrainOptions& FollowerTrainer::options() const noexcept { return state_->options; }
+Follower& FollowerTrainer::follower() noexcept { return *state_->follower; }
+const graph::ScanSet& FollowerTrainer::scans() const noexcept { return *state_->scans; }
+const planners::ObservationSource& FollowerTrainer::observations() const noexcept {
+  return *state_->observations;
+}
+
+IterationLosses FollowerTrainer::step() {
+  auto& s = *state_;
+  auto& net = detail::FollowerAccess::net(*s.follower);
+  const auto order = s.order;
+  const auto position = s.position;
+  const auto data_rng = s.data_rng;
+  const auto dropout_rng = s.dropout_rng;
+  try {
+    const auto batch = s.next_batch();
+    const detail::GeneratorStreamScope stream(s.dropout_rng);
+    IterationLosses out;
+    torch::Tensor loss = torch::zeros({});
+    if (s.options.feedback != Feedback::sample) {
+      const detail::RecordingScope recording(*s.follower, s.recorder, true);
+      const auto steps = s.rollout(batch, planners::Choice::teacher, 0);
+      const auto il = detail::imitation_loss(s.recorder.steps, steps, batch.size());
+      out.imitation = il.item<double>();
+      loss = loss + il * (s.options.feedback == Feedback::teacher ? 1.0 : s.options.ml_weight);
+    }
+    if (s.options.feedback != Feedback::teacher) {
+      const detail::RecordingScope recording(*s.follower, s.recorder, true);
+      const std::uint64_t seed =
+          s.options.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(s.iteration);
+      const auto steps = s.rollout(batch, planners::Choice::sample, seed);
+      const auto rl = detail::a2c_loss(
+          s.recorder.steps, steps, batch.size(), [&net](const torch::Tensor& h) { return net->value(h); },
+          s.options.gamma, s.options.entropy_weight);
+      out.a2c = rl.item<double>();
+      loss = loss + rl;
+    }
+    s.adam->zero_grad();
+    loss.backward();
+    for (auto* module :
+         std::initializer_list<torch::nn::Module*>{net->encoder.get(), net->decoder.get(), net->critic.get()})
+      torch::nn::utils::clip_grad_norm_(module->parameters(), s.options.gradient_clip);
+    s.adam->step();
+    out.total = loss.item<double>();
+    ++s.iteration;
+    return out;
+  } catch (...) {
+    s.order = order;
+    s.position = position;
+    s.data_rng = data_rng;
+    s.dropout_rng = dropout_rng;
+    throw;
+  }
+}
+
+double FollowerTrainer::imitation_loss(std::span<const graph::Episode> episodes) {
+  auto& s = *state_;
+  s.recorder.keep_graph = false;
+  struct KeepGraph {
+    detail::StepRecorder& recorder;
+    ~KeepGraph() { recorder.keep_graph = true; }
+  } restore{s.recorder};
+  const detail::RecordingScope recording(*s.follower, s.recorder, false);
+  const auto steps = s.rollout(episodes, planners::Choice::teacher, 0);
+  return detail::imitation_loss(s.recorder.steps, steps, episodes.size()).item<double>();
+}
+
+void FollowerTrainer::save_checkpoint(const std::filesystem::path& file) const {
+  const auto& s = *state_;
+  detail::CheckpointWriter w("follower", s.follower->config().observations);
+  detail::write_follower(w, *s.follower);
+  torch::serialize::OutputArchive optimizer;
+  s.adam->save(optimizer);
+  w.archive("trainer/optimizer", optimizer);
+  w.string("trainer/options", s.options.to_json());
+  w.integer("trainer/iteration", s.iteration);
+  std::ostringstream rng;
+  rng << s.data_rng;
+  w.string("trainer/data_rng", rng.str());
+  w.tensor("trainer/order", torch::tensor(s.order, torch::kLong));
+  w.integer("trainer/position", static_cast<std::int64_t>(s.position));
+  w.tensor("trainer/dropout_rng", s.dropout_rng);
+  w.save(file);
+}
+
+void FollowerTrainer::load_checkpoint(const std::filesystem::path& file) {
+  auto& s = *state_;
+  detail::CheckpointReader r(file, "follower");
+  const std::string& path = r.file();
+  const auto stored = detail::read_follower_config(r);
+  const auto& mine = s.follower->config();
+  if (stored.vocabulary != mine.vocabulary)
+    throw Error(path, "vocabulary",
+                "the checkpoint's vocabulary (" + std::to_string(stored.vocabulary.size()) +
+                    " tokens) differs from this run's (" + std::to_string(mine.vocabulary.size()) +
+                    " tokens)");
+  if (stored.to_json() != mine.to_json())
+    throw Error(
+        path, "follower config",
+        "the checkpoint holds a model of another size: " + stored.to_json() + " vs " + mine.to_json());
+  if (!(stored.observations == mine.observations))
+    throw Error(path, "observations",
+                "the checkpoint was trained on other observations: " + stored.observations.to_json());
+  const auto options = TrainOptions::from_json(r.string("trainer/options"), path);
+  if (!(options == s.options))
+    throw Error(path, "training options",
+                "the checkpoint was trained with " + options.to_json() + ", not " + s.options.to_json());
+  // Read everything before changing anything: a bad file leaves the trainer as it was.
+  const auto iteration = r.integer("trainer/iteration");
+  const auto position = r.integer("trainer/position");
+  const auto order = r.tensor("trainer/order");
+  const auto dropout_rng = r.tensor("trainer/dropout_rng");
+  std::mt19937_64 data_rng;
+  std::istringstream rng_text(r.string("trainer/data_rng"));
+  if (!(rng_text >> data_rng)) throw Error(path, "trainer/data_rng", "unreadable generator state");
+  if (order.scalar_type() != torch::kLong || order.dim() != 1)
+    throw Error(path, "trainer/order", "not a list of episode indices");
+  std::vector<std::int64_t> indices(order.data_ptr<std::int64_t>(),
+                                    order.data_ptr<std::int64_t>() + order.numel());
+  if (position < 0 || static_cast<std::size_t>(position) > indices.size())
+    throw Error(path, "trainer/position", "beyond the stored data order");
+  for (auto i : indices)
+    if (i < 0 || static_cast<std::size_t>(i) >= s.train.size())
+      throw Error(path, "trainer/order", "refers to episodes this training set does not have");
+  try {
+    at::detail::createCPUGenerator().set_state(dropout_rng);
+  } catch (const c10::Error&) {
+    throw Error(path, "trainer/dropout_rng", "not a generator state");
+  }
+  torch::serialize::InputArchive optimizer;
+  r.archive("trainer/optimizer", optimizer);
+  r.modules({{"follower", detail::FollowerAccess::net(*s.follower).ptr()}});
+  try {
+    s.adam->load(optimizer);
+  } catch (const c10::Error& e) {
+    throw Error(path, "trainer/optimizer", std::string("unreadable: ") + e.what_without_backtrace());
+  }
+  s.iteration = iteration;
+  s.position = static_cast<std::size_t>(position);
+  s.order = std::move(indices);
+  s.data_rng = data_rng;
+  s.dropout_rng = dropout_rng;
+}
+
+}  // namespace avln::policy
