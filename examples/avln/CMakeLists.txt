@@ -10,8 +10,7 @@ target_link_libraries(avln PRIVATE ${avln_libraries})
 install(TARGETS avln RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TARGET avln::policy)
-  add_executable(avln-learn learn_main.cpp learned_commands.cpp train_command.cpp run_command.cpp
-                            follower_data.cpp demo_command.cpp)
+  add_executable(avln-learn learn_main.cpp learned_commands.cpp train_command.cpp run_command.cpp demo_command.cpp)
   target_compile_options(avln-learn PRIVATE ${AVLN_WARNINGS})
   target_link_libraries(avln-learn PRIVATE ${avln_libraries} avln::policy)
   target_compile_definitions(avln-learn PRIVATE AVLN_WITH_POLICY)
