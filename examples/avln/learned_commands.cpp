@@ -18,7 +18,8 @@ const LearnedCommand* find_learned(std::string_view name) {
   return nullptr;
 }
 
-// exec*() only returns on failure; this one keeps trying when the file is not there.
+// Replaces this process by `program` (exec returns only on failure). Returns when there is no such
+// file, so that the caller can look elsewhere; throws for any other failure.
 void exec_if_present(const std::string& program, std::vector<char*> args, bool search_path) {
   args.front() = const_cast<char*>(program.c_str());
   if (search_path) {

@@ -23,9 +23,9 @@ if [ -x "$build/examples/avln/avln-learn" ]; then
   names+=(-n "avln train --help (hands over to avln-learn: libtorch)")
   commands+=("$avln train --help")
 fi
-hyperfine --style basic --warmup 2 --runs "$runs" --export-markdown "$build/cli_startup_avln.md" \
+hyperfine -N --style basic --warmup 2 --runs "$runs" --export-markdown "$build/cli_startup_avln.md" \
   "${names[@]}" "${commands[@]}"
-hyperfine --style basic --warmup 1 --runs "$runs" --export-markdown "$build/cli_startup_python.md" \
+hyperfine -N --style basic --warmup 1 --runs "$runs" --export-markdown "$build/cli_startup_python.md" \
   --command-name "eval_reference.py --plain" --command-name "graph_reference.py --plain" \
   "/usr/bin/python3 $here/python/eval_reference.py $data --plain" \
   "/usr/bin/python3 $here/python/graph_reference.py $data/connectivity --plain"
