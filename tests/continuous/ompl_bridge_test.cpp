@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "test_data.hpp"
@@ -22,6 +23,12 @@ using avln::test::error_of;
 
 namespace avln::planners {
 namespace {
+
+// The planner keeps a pointer to the scan: temporaries are refused at compile time.
+static_assert(
+    !std::is_constructible_v<avln::planners::OmplPlanner, avln::graph::Scan&&, avln::graph::FreeSpaceMap>);
+static_assert(std::is_constructible_v<avln::planners::OmplPlanner, const avln::graph::Scan&,
+                                      avln::graph::FreeSpaceMap>);
 
 class QuietOmpl : public ::testing::Environment {
  public:
