@@ -1,8 +1,9 @@
 // The follower's instruction encoder from a graph::Vocabulary: [<BOS>] + ids + [<EOS>], padded/cut to
 // the follower's max_instruction_length (active-vln-reference 1.1); instructions without tokens give
-// an empty encoding, which the follower rejects naming the episode.
-// Usage: auto vocab = std::make_shared<const
-// avln::graph::Vocabulary>(avln::graph::Vocabulary::build({&train}));
+// an empty encoding, which the follower rejects naming the episode. The encoder shares ownership of
+// the vocabulary and only reads it: calls from several threads are safe.
+// Usage: using avln::graph::Vocabulary;
+//        auto vocab = std::make_shared<const Vocabulary>(Vocabulary::build({&train}));
 //        avln::policy::Follower f(config, avln::policy::vocabulary_encoder(vocab, 80), 1);
 #pragma once
 

@@ -5,6 +5,8 @@
 // written atomically. A folder holding a different run is refused unless overwriting. Resuming loads
 // checkpoint.pt and drops the log lines of later iterations (and a cut-short last line), so the log
 // then reads as if the run had not been interrupted.
+// Lifetimes and threads: nothing is kept after a call returns; one run per folder at a time (two
+// processes training into one folder corrupt each other's files).
 // Usage: avln::policy::run_training(trainer, {{"val_seen", episodes}}, validator,
 //                                   {.dir = "runs/a", .iterations = 2000, .identity = json}, std::cout);
 #pragma once
