@@ -1,38 +1,17 @@
-#include <array>
 #include <avln/detail/json.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/observation_spec.hpp>
 #include <set>
 #include <string_view>
-#include <utility>
 
 namespace avln::policy {
 namespace {
 
-// Names of the graph enums in the spec (graph defines no text form of them).
-constexpr std::array<std::pair<graph::ObjectWeight, std::string_view>, 2> kWeights{
-    {{graph::ObjectWeight::area_fraction, "area_fraction"}, {graph::ObjectWeight::binary, "binary"}}};
-constexpr std::array<std::pair<graph::Normalisation, std::string_view>, 3> kNormalisations{
-    {{graph::Normalisation::none, "none"},
-     {graph::Normalisation::l1, "l1"},
-     {graph::Normalisation::l2, "l2"}}};
-
-template <class E, std::size_t N>
-std::string_view name_of(const std::array<std::pair<E, std::string_view>, N>& table, E value) {
-  for (const auto& [v, n] : table)
-    if (v == value) return n;
-  return {};
-}
-
-template <class E, std::size_t N>
-E parse(const std::array<std::pair<E, std::string_view>, N>& table, const std::string& text,
-        const std::string& source, const std::string& item) {
-  std::string choices;
-  for (const auto& [v, n] : table) {
-    if (n == text) return v;
-    choices += (choices.empty() ? "" : ", ") + std::string(n);
-  }
-  throw Error(source, item, "unknown '" + text + "' (expected " + choices + ")");
+// The spec's text form of a graph enum (graph's EnumNames); an unknown name is an error naming the item.
+template <class E>
+E parse_name(const std::string& text, const std::string& source, const std::string& item) {
+  if (const auto value = parse_enum<E>(text)) return *value;
+  throw Error(source, item, "unknown '" + text + "' (expected " + enum_choices<E>() + ")");
 }
 
 const std::set<std::string_view> kFields{"kind",          "weight",     "normalisation", "hash_dims",
@@ -42,8 +21,8 @@ const std::set<std::string_view> kFields{"kind",          "weight",     "normali
 
 std::string ObservationSpec::to_json() const {
   avln::detail::JsonWriter w;
-  w.raw("{").key("kind").str("objects").raw(", ").key("weight").str(name_of(kWeights, weight)).raw(", ");
-  w.key("normalisation").str(name_of(kNormalisations, normalisation)).raw(", ");
+  w.raw("{").key("kind").str("objects").raw(", ").key("weight").str(enum_name(weight)).raw(", ");
+  w.key("normalisation").str(enum_name(normalisation)).raw(", ");
   w.key("hash_dims").num(hash_dims).raw(", ").key("allow_missing").raw(allow_missing ? "true" : "false");
   w.raw(", ").key("angle_size").num(angle_size).raw(", ").key("vocabulary").raw("[");
   for (std::size_t i = 0; i < vocabulary.size(); ++i) (i ? w.raw(", ") : w).str(vocabulary[i]);
@@ -63,11 +42,11 @@ ObservationSpec ObservationSpec::from_json(const std::string& json, const std::s
   ObservationSpec s;
   const auto kind = avln::detail::string<Error>(field("kind"), source, item("kind"));
   if (kind != "objects") throw Error(source, item("kind"), "unknown '" + kind + "' (expected objects)");
-  s.weight = parse(kWeights, avln::detail::string<Error>(field("weight"), source, item("weight")), source,
-                   item("weight"));
-  s.normalisation = parse(kNormalisations,
-                          avln::detail::string<Error>(field("normalisation"), source, item("normalisation")),
-                          source, item("normalisation"));
+  s.weight = parse_name<graph::ObjectWeight>(
+      avln::detail::string<Error>(field("weight"), source, item("weight")), source, item("weight"));
+  s.normalisation = parse_name<graph::Normalisation>(
+      avln::detail::string<Error>(field("normalisation"), source, item("normalisation")), source,
+      item("normalisation"));
   const auto hash_dims = avln::detail::integer<Error>(field("hash_dims"), source, item("hash_dims"));
   if (hash_dims < 0) throw Error(source, item("hash_dims"), "must not be negative");
   s.hash_dims = static_cast<std::size_t>(hash_dims);
