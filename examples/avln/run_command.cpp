@@ -70,8 +70,8 @@ std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
     const evaluation::Evaluator ev(scans, dataset.episodes(), {.variant = variant});
     const auto s = ev.evaluate(results, o.out).summary;
     std::printf("SR %.4f  SPL %.4f  NE %.3f  TL %.3f  OSR %.4f (%s rules, %zu scored)\n", s.success_rate,
-                s.spl, s.nav_error, s.length, s.oracle_success_rate, avln::enum_name(variant),
-                s.num_scored);
+                s.spl, s.nav_error, s.length, s.oracle_success_rate,
+                std::string(avln::enum_name(variant)).c_str(), s.num_scored);
     return s;
   }
   return std::nullopt;
