@@ -1,4 +1,4 @@
-// The evaluator against the val_seen reference files (r2r-conventions section 6): every aggregate of
+// The evaluator against the val_seen reference files (docs/conventions.md section 6): every aggregate of
 // metrics_*.json and every field of every per_item_*.json.gz row, 3 agents x 2 variants, to 1e-9.
 #include <gtest/gtest.h>
 

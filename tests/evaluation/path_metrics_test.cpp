@@ -1,5 +1,5 @@
 // nDTW, SDTW and CLS on the toy scan, against values computed by hand from the definitions of
-// r2r-conventions 4.5 (the doc quotes no GR doctest values).
+// docs/conventions.md 4.5 (the doc quotes no GR doctest values).
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 

@@ -1,4 +1,4 @@
-// R2R dataset files: expansion into episodes, the real splits of r2r-conventions 3.2, bad input.
+// R2R dataset files: expansion into episodes, the real splits of docs/conventions.md 3.2, bad input.
 #include <gtest/gtest.h>
 
 #include <avln/graph/data/dataset.hpp>

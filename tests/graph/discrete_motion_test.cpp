@@ -1,4 +1,4 @@
-// MatterSim discrete motion: snapping vectors, the worked example of r2r-conventions 2.9, makeAction
+// MatterSim discrete motion: snapping vectors, the worked example of docs/conventions.md 2.9, makeAction
 // properties on the real scans and random graphs, and bad input.
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
@@ -40,7 +40,7 @@ TEST(MotionSnapping, HeadingAndElevationRules) {
 }
 
 // The heading/elevation sequences of MP src/test/main.cpp (start, then 10 changes), run in discretized
-// mode: each change acts as its sign times 30 degrees (r2r-conventions 2.2).
+// mode: each change acts as its sign times 30 degrees (docs/conventions.md 2.2).
 TEST(MotionSnapping, MatterSimTestVectors) {
   AVLN_REQUIRE_DATA();
   const auto& scan = scan_2t7();

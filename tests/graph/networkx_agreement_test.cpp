@@ -1,5 +1,5 @@
 // All-pairs distances and next hops against networkx (tests/bench/python/graph_reference.py), and the
-// reference mean shortest distances of r2r-conventions 6.5.
+// reference mean shortest distances of docs/conventions.md 6.5.
 #include <gtest/gtest.h>
 #include <simdjson.h>
 
@@ -61,7 +61,7 @@ TEST(NetworkxAgreement, EveryDistanceAndNextHopOfThe90Scans) {
 
 TEST(NetworkxAgreement, MeanStartGoalDistanceOfValSeen) {
   AVLN_REQUIRE_DATA();
-  // r2r-conventions 6.5: 10.179682447266336 per path; 10.180657682117698 per instruction.
+  // docs/conventions.md 6.5: 10.179682447266336 per path; 10.180657682117698 per instruction.
   const std::string text = [] {
     std::ifstream in(avln::test::data_dir() / "R2R" / "R2R_val_seen.json");
     return std::string(std::istreambuf_iterator<char>(in), {});

@@ -1,4 +1,4 @@
-// EnvDrop panoramic candidates: the worked example of r2r-conventions 2.9, the closed-form pointId and
+// EnvDrop panoramic candidates: the worked example of docs/conventions.md 2.9, the closed-form pointId and
 // the candidate set on every real viewpoint and on random graphs, view angles and the angle feature.
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
@@ -108,7 +108,7 @@ void check_candidates(const Scan& scan, VertexId v, int agent_view) {
   }
 }
 
-// r2r-conventions 2.6: closed form == sweep for all 42,936 directed neighbours, count == degree,
+// docs/conventions.md 2.6: closed form == sweep for all 42,936 directed neighbours, count == degree,
 // and the row histogram 1,128 / 40,680 / 1,128.
 TEST(Panorama, AllRealViewpointsMatchClosedForm) {
   AVLN_REQUIRE_DATA();

@@ -1,4 +1,4 @@
-// The 90 real scans: counts of r2r-conventions section 1.3 and Appendix A.
+// The 90 real scans: counts of docs/conventions.md section 1.3 and Appendix A.
 #include <gtest/gtest.h>
 
 #include <avln/graph/error.hpp>

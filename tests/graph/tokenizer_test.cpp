@@ -1,4 +1,4 @@
-// The MP/EnvDrop tokenizer rule, the vocabulary and the encoding of active-vln-reference 1.1.
+// The MP/EnvDrop tokenizer rule, the vocabulary and the encoding of docs/agent.md 1.1.
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
@@ -117,8 +117,8 @@ TEST(VocabularyReal, TrainStatistics) {
       total += static_cast<double>(split_sentence(ep.instruction).size());
     return total / static_cast<double>(data.episodes().size());
   };
-  EXPECT_NEAR(mean_tokens(train), 29.4097, 1e-4);  // section 3.2: 29.4
-  EXPECT_NEAR(mean_tokens(val), 29.6562, 1e-4);    // section 3.2: 29.7
+  EXPECT_NEAR(mean_tokens(train), 29.4097, 1e-4);  // docs/conventions.md 3.2: 29.4
+  EXPECT_NEAR(mean_tokens(val), 29.6562, 1e-4);    // docs/conventions.md 3.2: 29.7
   const Vocabulary vocab = Vocabulary::build({&train}, 5);
   // 990 file lines (3 specials + 987 words with count >= 5); <BOS> makes 991 ids. The released
   // train_vocab.txt has 991 lines (992 ids): one word more than this train file gives.

@@ -1,4 +1,4 @@
-// World statistics: exact counts on the real data (r2r-conventions 1.3, 3.2, 7), the synthetic world
+// World statistics: exact counts on the real data (docs/conventions.md 1.3, 3.2, 7), the synthetic world
 // beside it (the table is printed for the record), and bad input.
 #include <gtest/gtest.h>
 

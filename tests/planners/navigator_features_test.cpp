@@ -1,5 +1,5 @@
 // Navigator inputs: panorama rows with the relative-heading angle feature, candidate rows from the view
-// of each pointId, the all-zero STOP row (active-vln-reference 1.3, 1.5; r2r-conventions 2.8, 2.9).
+// of each pointId, the all-zero STOP row (docs/agent.md 1.3, 1.5; docs/conventions.md 2.8, 2.9).
 #include <gtest/gtest.h>
 
 #include <avln/graph/error.hpp>
@@ -40,7 +40,7 @@ void expect_angle(const avln::graph::FeatureMatrix& m, Eigen::Index row, double 
   }
 }
 
-// r2r-conventions 2.9: from cc34e917 at view 12 the candidates are b72b7b78 (pointId 13, heading
+// docs/conventions.md 2.9: from cc34e917 at view 12 the candidates are b72b7b78 (pointId 13, heading
 // 0.285148, elevation -0.008317), 53937db0 (23, 5.983407, -0.012815), 5db6d45b (14, 1.178504, -0.023560).
 TEST(NavigatorFeatures, WorkedExampleAtViewTwelve) {
   AVLN_REQUIRE_DATA();

@@ -32,7 +32,7 @@ int check_lookahead(const avln::graph::ScanSet& scans, std::size_t stride, int p
       try {
         ahead = avln::planners::teacher_lookahead(teacher, from, view, goal, steps);
       } catch (const avln::planners::Error&) {
-        ++not_candidate;  // a vertical neighbour (reference 8 item 29) is never a candidate
+        ++not_candidate;  // a vertical neighbour (docs/conventions.md 2.3) is never a candidate
         continue;
       }
       const auto path = sp.path(from, goal);

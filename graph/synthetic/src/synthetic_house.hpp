@@ -167,7 +167,7 @@ struct RouteRecord {
 };
 std::string r2r_json(const std::vector<RouteRecord>& records);
 
-// Horizontal heading of a world offset: 0 along +y, positive to the right (r2r-conventions 2.1).
+// Horizontal heading of a world offset: 0 along +y, positive to the right (docs/conventions.md 2.1).
 double heading_of(const Eigen::Vector3d& from, const Eigen::Vector3d& to);
 
 }  // namespace avln::graph::synth

@@ -1,4 +1,4 @@
-// The synthetic world's files in the real formats: connectivity JSON (r2r-conventions 1.1), REVERIE
+// The synthetic world's files in the real formats: connectivity JSON (docs/conventions.md 1.1), REVERIE
 // BBox JSON (7), R2R dataset JSON (3.1), and the occupancy geometry of synthetic_world.hpp.
 #include <avln/detail/json.hpp>
 #include <cmath>

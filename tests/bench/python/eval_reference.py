@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The Python peer of avln's evaluator: the official MP tasks/R2R/eval.py logic (r2r-conventions 4.2-4.4)
+"""The Python peer of avln's evaluator: the official MP tasks/R2R/eval.py logic (docs/conventions.md 4.2-4.4)
 with networkx (graph build by 1.2, all-pairs Dijkstra lengths), plus nDTW / SDTW / CLS (4.5, GR
 r4r/dtw.py and r4r/cls.py with de-duplicated trajectories), timed step by step on the same files as
 tests/bench/eval_bench.cpp. Prints the aggregates so they can be compared with metrics_<agent>_mp.json.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Python peer of avln's graph core: the R2R utilities' graph build (networkx, r2r-conventions 1.2)
+"""The Python peer of avln's graph core: the R2R utilities' graph build (networkx, docs/conventions.md 1.2)
 and all-pairs Dijkstra, timed step by step; optionally dumps every distance and next hop for avln's tests.
 
 Usage: graph_reference.py CONNECTIVITY_DIR [--dump OUT.bin] [--repeat 3]

@@ -2,7 +2,7 @@
 // Usage: avln::evaluation::Evaluator ev(scans, dataset.episodes(), {.variant = Variant::mp});
 //        Evaluation out = ev.evaluate(avln::evaluation::read_results("results.json"), "results.json");
 //
-// Which ids are scored (r2r-conventions section 4.2):
+// Which ids are scored (docs/conventions.md section 4.2):
 // * Variant::mp: "<path_id>_0", "_1", "_2" for every path, whatever its instruction count; the ground
 //   truth is the path's record. A missing id is an error; only the first occurrence of an id counts;
 //   other ids are ignored with a warning (Evaluation::warnings; the library prints nothing).

@@ -1,5 +1,5 @@
 // Path-fidelity metrics on graph distances: DTW, nDTW, SDTW (Ilharco et al. 2019) and CLS (Jain et al.
-// 2019), as google-research `r4r/dtw.py` and `r4r/cls.py` define them (r2r-conventions section 4.5).
+// 2019), as google-research `r4r/dtw.py` and `r4r/cls.py` define them (docs/conventions.md section 4.5).
 // Usage: auto q = avln::graph::without_consecutive_repeats(query);  // turns in place removed
 //        double n = avln::evaluation::ndtw(paths, reference, q);
 //

@@ -33,11 +33,11 @@ struct Candidate {
 };
 
 // EnvDrop candidates of viewpoint v for an agent whose view index is `agent_view` (only its heading
-// column matters), by the 36-view sweep of r2r-conventions 2.5/2.6. Throws graph::Error for an
+// column matters), by the 36-view sweep of docs/conventions.md 2.5/2.6. Throws graph::Error for an
 // excluded or unknown viewpoint or a view outside 0..35.
 std::vector<Candidate> panorama_candidates(const Scan& scan, VertexId v, int agent_view);
 
-// pointId of neighbour `to` seen from `from` by the closed form of r2r-conventions 2.6. Throws
+// pointId of neighbour `to` seen from `from` by the closed form of docs/conventions.md 2.6. Throws
 // graph::Error when they are not neighbours or have no horizontal offset.
 int closed_form_point_id(const Scan& scan, VertexId from, VertexId to);
 

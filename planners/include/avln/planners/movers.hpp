@@ -12,7 +12,7 @@
 //   of its memory graph (metres, visited viewpoints only, by default) from where it stands; at the end
 //   it walks to the stop viewpoint the same way. It never uses an edge its memory does not know, and
 //   its length never exceeds go-back's on the same plan.
-// released rewrite (`late_action_taking`, A:agent.py:1893-1923, reference section 4.4): HEAD's post-hoc
+// released rewrite (`late_action_taking`, A:agent.py:1893-1923, docs/agent.md section 4.4): HEAD's post-hoc
 //   rewrite of the raw path with hop-count memory paths through ghosts; truncated at the first
 //   occurrence of the final viewpoint, which is appended directly: the output may end with a jump
 //   between non-adjacent viewpoints (the evaluator measures it geodesically) and repeats viewpoints.
@@ -50,10 +50,10 @@ struct ExplorationPlan {
   // The viewpoints the agent observes, in order: start, then per step its explorations' viewpoints and
   // the next navigation viewpoint (repeats kept).
   Walk observations() const;
-  // The released code's raw path collapsed to viewpoints (reference 4.3, Appendix B): [start], then per
+  // The released code's raw path collapsed to viewpoints (docs/agent.md 4.3, Appendix B): [start], then per
   // step each exploration as [navigation viewpoint, walk...], then [navigation viewpoint, next]. The
   // final step's explorations are left out: the released code discards the exploration made at the
-  // step where it stops (reference 3.1 step 5, 8 item 7), so the sequence ends at stop().
+  // step where it stops (docs/agent.md 3.1 and 8), so the sequence ends at stop().
   Walk raw_sequence() const;
   // Throws planners::Error (file = scan name) naming the step and the viewpoint when a move is not
   // between graph neighbours or a viewpoint is out of range or excluded.
@@ -78,7 +78,7 @@ Walk lazy_walk(const graph::Scan& scan, std::span<const graph::VertexId> observa
 // planners::Error when a newly visited viewpoint is not reachable in `memory`.
 Walk released_lazy_rewrite(std::span<const graph::VertexId> raw, const graph::MemoryGraph& memory);
 
-// The first release's process_traj (reference 4.5): first occurrence of each viewpoint, in order, then
+// The first release's process_traj (docs/agent.md 4.5): first occurrence of each viewpoint, in order, then
 // the final entry. Consecutive entries need not be adjacent.
 Walk first_visit_walk(std::span<const graph::VertexId> raw);
 

@@ -5,7 +5,7 @@
 //        avln::planners::Navigator nav(scans, scorer, {.choice = Choice::argmax});
 //        std::vector<avln::graph::EpisodeResult> results = nav.run(episodes);
 //
-// Moving to candidate k (EnvDrop, active-vln-reference 1.5.5): tilt until the elevation row is
+// Moving to candidate k (EnvDrop, docs/agent.md 1.5): tilt until the elevation row is
 // pointId / 12, turn right until view_index == pointId, then make_action(nav_index, 0, 0); the
 // trajectory gets an entry after every primitive. Visitor hooks (Boost style) let training collect
 // per-step data without forking the loop.

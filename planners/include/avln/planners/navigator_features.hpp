@@ -11,7 +11,7 @@
 
 namespace avln::planners {
 
-// The inputs of EnvDrop's / Active VLN's decoder at one viewpoint (active-vln-reference 1.3, 1.5).
+// The inputs of EnvDrop's / Active VLN's decoder at one viewpoint (docs/agent.md 1.3, 1.5).
 struct NavigatorFeatures {
   std::vector<graph::Candidate> candidates;
   // 36 x (D + angle size): row i = [view i ; angle_feature(view_heading(i) - base, view_elevation(i))]

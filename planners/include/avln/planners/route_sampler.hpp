@@ -4,7 +4,7 @@
 // Usage: auto sample = avln::planners::sample_routes(scans, names, 5000, exclusions, {.seed = 1});
 //        write_text_file_atomic("routes.json", avln::planners::routes_json(scans, sample.routes));
 //
-// Protocol (r2r-conventions 3.3): every ordered pair (start, goal), start != goal, whose shortest path
+// Protocol (docs/conventions.md 3.3): every ordered pair (start, goal), start != goal, whose shortest path
 // has min_edges..max_edges edges and is at least min_length metres long is a candidate route; a route
 // in the exclusions (same scan, start and goal) never is. Scans receive routes in proportion to the
 // yield of drawing raw start/goal pairs in proportion to their size (viewpoints) and filtering them:

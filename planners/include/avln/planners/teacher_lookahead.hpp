@@ -30,7 +30,7 @@ struct TeacherAction {
 std::vector<TeacherAction> teacher_lookahead(const Teacher& teacher, graph::VertexId from, int view,
                                              graph::VertexId goal, std::size_t steps);
 
-// The released code's exploration IL targets (A20, reference 5.6): the teacher's action toward `goal`
+// The released code's exploration IL targets (A20, docs/agent.md 5.6): the teacher's action toward `goal`
 // at the navigation viewpoint `from`, then at every viewpoint of the exploration walk leaving it (one
 // action per position: 1 + exploration.size()). Throws planners::Error naming the entry when an
 // exploration move does not go to a candidate of the previous viewpoint.

@@ -1,5 +1,5 @@
 // The follower's instruction encoder from a graph::Vocabulary: [<BOS>] + ids + [<EOS>], padded/cut to
-// the follower's max_instruction_length (active-vln-reference 1.1); instructions without tokens give
+// the follower's max_instruction_length (docs/agent.md 1.1); instructions without tokens give
 // an empty encoding, which the follower rejects naming the episode. The encoder shares ownership of
 // the vocabulary and only reads it: calls from several threads are safe.
 // Usage: using avln::graph::Vocabulary;

@@ -5,7 +5,7 @@
 //        for (int i = 0; i < 100; ++i) t.step();
 //        t.save_checkpoint("run/checkpoint.pt");
 //
-// Per iteration (active-vln-reference 5.2, 5.3, 5.9): 'teacher' = one teacher-forced rollout, loss =
+// Per iteration (docs/agent.md 5.2, 5.3, 5.9): 'teacher' = one teacher-forced rollout, loss =
 // sum_t CE(logits_t, teacher_t) / B; 'sample' = one sampled rollout, A2C loss
 // sum_t [-log pi(a_t) A_t + 0.5 (R_t - V(h_t))^2 - 0.01 H(pi_t)] / (number of steps), R_t = r_t + 0.9
 // R_{t+1}, A_t = R_t - V(h_t) detached, critic on the LSTM output h_t; 'mix' = ml_weight * IL + A2C on the

@@ -1,5 +1,5 @@
 // Observations from the REVERIE object annotations (one `<scan>_<viewpoint>.json` per viewpoint in a
-// BBox folder, r2r-conventions 7): per view a bag of object words, each weighted by how much of the
+// BBox folder, docs/conventions.md 7): per view a bag of object words, each weighted by how much of the
 // 640x480 view image its 2-D box covers.
 // Usage: auto objects = avln::graph::ObjectObservations::load("data/BBox", scans);
 //        FeatureMatrix m = objects.views("2t7WUuJeko7", "cc34e917...");  // 36 x vocabulary size

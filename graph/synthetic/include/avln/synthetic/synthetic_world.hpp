@@ -5,10 +5,10 @@
 //        world.write("synthetic");  // then ScanSet::load("synthetic/connectivity"), ...
 //
 // Files (relative to the output folder, mirroring ../shared/data):
-//   connectivity/<scan>_connectivity.json, connectivity/scans.txt      (r2r-conventions 1.1)
-//   BBox/<scan>_<viewpoint>.json, one per included viewpoint           (r2r-conventions 7)
+//   connectivity/<scan>_connectivity.json, connectivity/scans.txt      (docs/conventions.md 1.1)
+//   BBox/<scan>_<viewpoint>.json, one per included viewpoint           (docs/conventions.md 7)
 //   R2R/R2R_train.json, R2R_val_seen.json (training houses), R2R_val_unseen.json, R2R_test.json
-//   (held-out houses; test records hold the start only and no distance)  (r2r-conventions 3.1)
+//   (held-out houses; test records hold the start only and no distance)  (docs/conventions.md 3.1)
 //   geometry/<scan>_geometry.json: the occupancy geometry, every solid as an axis-aligned box
 //   [xmin, ymin, zmin, xmax, ymax, zmax] in metres, world z up:
 //     {"scan", "floors": [{"level", "z", "height", "slab": box}], "walls": [{"level", "box"}],
