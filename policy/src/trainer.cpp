@@ -1,7 +1,7 @@
 // FollowerTrainer: batches, rollouts through the recorder, the optimizer step, resumable checkpoints.
 #include <avln/detail/json.hpp>
-#include <avln/planners/navigator.hpp>
 #include <avln/graph/seeded_random.hpp>
+#include <avln/planners/navigator.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/trainer.hpp>
 #include <sstream>

@@ -8,11 +8,11 @@
 #include <unistd.h>
 
 #include <avln/graph/data/dataset.hpp>
-#include <avln/synthetic/synthetic_world.hpp>
 #include <avln/graph/data/tokenizer.hpp>
 #include <avln/policy/follower.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/observation_spec.hpp>
+#include <avln/synthetic/synthetic_world.hpp>
 #include <memory>
 #include <string>
 #include <vector>

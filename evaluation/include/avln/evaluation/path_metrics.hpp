@@ -8,8 +8,8 @@
 // graph::geodesic_length. Plain functions of their arguments: safe to call from several threads.
 #pragma once
 
-#include <avln/graph/shortest_paths.hpp>
 #include <avln/graph/data/trajectory.hpp>
+#include <avln/graph/shortest_paths.hpp>
 #include <span>
 #include <vector>
 

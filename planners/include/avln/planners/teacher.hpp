@@ -9,10 +9,10 @@
 // changes nothing after construction: its const member functions may be called from several threads.
 #pragma once
 
+#include <avln/graph/data/trajectory.hpp>
 #include <avln/graph/discrete_motion.hpp>
 #include <avln/graph/panorama.hpp>
 #include <avln/graph/shortest_paths.hpp>
-#include <avln/graph/data/trajectory.hpp>
 #include <span>
 
 namespace avln::planners {

@@ -3,8 +3,8 @@
 // Usage: avln::graph::Trajectory t{avln::planners::trajectory_entry(sim.scan(), state)};
 #pragma once
 
-#include <avln/graph/discrete_motion.hpp>
 #include <avln/graph/data/trajectory.hpp>
+#include <avln/graph/discrete_motion.hpp>
 
 namespace avln::planners {
 
