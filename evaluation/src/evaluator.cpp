@@ -45,6 +45,20 @@ Variant parse_variant(std::string_view name) {
               "unknown variant (expected one of: " + enum_choices<Variant>() + ")");
 }
 
+Variant resolve_variant(std::string_view name, const graph::Dataset& dataset, const std::string& file) {
+  const auto& paths = dataset.paths();
+  const auto odd =
+      std::find_if(paths.begin(), paths.end(), [](const auto& p) { return p.instructions.size() != 3; });
+  if (name == "auto") return odd == paths.end() ? Variant::mp : Variant::envdrop;
+  const Variant variant = parse_variant(name);
+  if (variant == Variant::mp && odd != paths.end())
+    throw Error(
+        file, "path_id " + std::to_string(odd->path_id),
+        std::to_string(odd->instructions.size()) +
+            " instruction(s), but MP's rules score ids _0.._2 of every path (use auto or envdrop rules)");
+  return variant;
+}
+
 Summary summarize(const std::vector<EpisodeMetrics>& episodes) {
   Summary s;
   s.num_scored = episodes.size();

@@ -27,7 +27,7 @@ struct TrainCliOptions {
   int hidden = 256, embedding = 128;
   std::size_t min_count = 5, object_min_count = 5;
   int max_steps = 35;
-  std::string variant = "mp";
+  std::string variant = "auto";  // validation id rules (evaluation::resolve_variant)
 };
 
 struct RunCliOptions {

@@ -19,26 +19,6 @@
 #include "learned_commands.hpp"
 
 namespace avln::cli {
-namespace {
-
-// The id rules the episodes fit. MP's rules score "<path_id>_0".."_2" of every path, so they fit R2R's
-// three instructions per path; with any other count "auto" scores every instruction (EnvDrop's rules)
-// and an explicit "mp" is refused before the run.
-evaluation::Variant scoring_variant(const graph::Dataset& dataset, const RunCliOptions& o) {
-  const auto& paths = dataset.paths();
-  const auto odd =
-      std::find_if(paths.begin(), paths.end(), [](const auto& p) { return p.instructions.size() != 3; });
-  if (o.variant == "auto") return odd == paths.end() ? evaluation::Variant::mp : evaluation::Variant::envdrop;
-  const auto variant = evaluation::parse_variant(o.variant);
-  if (variant == evaluation::Variant::mp && odd != paths.end())
-    throw evaluation::Error(o.episodes, "path_id " + std::to_string(odd->path_id),
-                            std::to_string(odd->instructions.size()) +
-                                " instruction(s), but MP's rules score ids _0.._2 of every path (use "
-                                "--variant auto or envdrop)");
-  return variant;
-}
-
-}  // namespace
 
 std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
   policy::configure_process_runtime(o.threads);
@@ -48,7 +28,7 @@ std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
   dataset.validate(scans);
   bool goals = !dataset.episodes().empty();
   for (const auto& e : dataset.episodes()) goals = goals && e.has_goal();
-  const auto variant = scoring_variant(dataset, o);
+  const auto variant = evaluation::resolve_variant(o.variant, dataset, o.episodes);
   // Load once to read the config, then again with the encoder of the stored vocabulary.
   auto follower = policy::Follower::load(o.checkpoint, {});
   auto vocabulary = policy::follower_vocabulary(follower.config(), o.checkpoint);

@@ -18,6 +18,9 @@
 #include "follower_jobs.hpp"
 #include "learned_commands.hpp"
 
+static_assert(avln::cli::TrainCliOptions{}.lr == avln::policy::kDefaultLearningRate,
+              "avln train follower --lr defaults to the library's learning rate");
+
 namespace avln::cli {
 namespace {
 
@@ -93,7 +96,8 @@ void train_follower(const TrainCliOptions& o) {
     policy::check_observations(scans, *observations.features, val_sets[i].episodes(), o.val[i]);
     validation.push_back({std::filesystem::path(o.val[i]).stem().string(), val_sets[i].episodes()});
     evaluators.push_back(std::make_unique<evaluation::Evaluator>(
-        scans, val_sets[i].episodes(), evaluation::Options{.variant = evaluation::parse_variant(o.variant)}));
+        scans, val_sets[i].episodes(),
+        evaluation::Options{.variant = evaluation::resolve_variant(o.variant, val_sets[i], o.val[i])}));
   }
   const auto validator = [&](const policy::ValidationSet& set,
                              const std::vector<graph::EpisodeResult>& results) {
@@ -149,8 +153,10 @@ void add_train_command(CLI::App& app) {
   f->add_option("--min-count", o->min_count, "instruction vocabulary cut-off");
   f->add_option("--object-min-count", o->object_min_count, "object vocabulary cut-off (training scans)");
   f->add_option("--max-steps", o->max_steps, "moves per episode");
-  f->add_option("--variant", o->variant, "evaluation id rules: mp | envdrop")
-      ->check(CLI::IsMember({"mp", "envdrop"}));
+  f->add_option(
+       "--variant", o->variant,
+       "validation id rules: auto (mp when every path has 3 instructions, else envdrop) | mp | envdrop")
+      ->check(CLI::IsMember({"auto", "mp", "envdrop"}));
   f->callback([o] { train_follower(*o); });
 }
 

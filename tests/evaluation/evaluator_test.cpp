@@ -159,6 +159,21 @@ TEST(EvaluatorErrors, UnknownVariantName) {
   EXPECT_THROW(parse_variant("sf"), Error);
 }
 
+TEST(EvaluatorVariant, ResolvedFromTheInstructionsPerPath) {
+  const auto three = avln::test::toy_dataset(3);
+  const auto one = avln::test::toy_dataset(1);
+  EXPECT_EQ(resolve_variant("auto", three, "three.json"), Variant::mp);
+  EXPECT_EQ(resolve_variant("auto", one, "one.json"), Variant::envdrop);
+  EXPECT_EQ(resolve_variant("envdrop", three, "three.json"), Variant::envdrop);
+  EXPECT_EQ(resolve_variant("mp", three, "three.json"), Variant::mp);
+  const std::string error = avln::test::error_of<Error>([&] { resolve_variant("mp", one, "one.json"); });
+  EXPECT_EQ(error.rfind("one.json: path_id ", 0), 0u) << error;
+  EXPECT_NE(error.find(": 1 instruction(s), but MP's rules score ids _0.._2 of every path"),
+            std::string::npos)
+      << error;
+  EXPECT_THROW(resolve_variant("sf", three, "three.json"), Error);
+}
+
 // Results files.
 std::string results_error(const std::string& json) {
   try {

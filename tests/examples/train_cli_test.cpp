@@ -64,9 +64,17 @@ TEST(TrainCli, TrainsThenRunsTheBestCheckpoint) {
 TEST(TrainCli, RunScoresOneInstructionPerPathUnderEnvDropRules) {
   const auto w = small_world(1);
   const auto out = temp_dir("train_cli_one_instruction");
-  auto args = train_args(out / "run", "1", w);
-  args.insert(args.end(), {"--variant", "envdrop"});
-  ASSERT_EQ(run_cli(args).exit_code, 0);
+  // Training validates under the rules the validation file fits (--variant auto, the default) ...
+  ASSERT_EQ(run_cli(train_args(out / "run", "1", w)).exit_code, 0);
+  // ... and refuses MP's rules for it before training.
+  auto mp_args = train_args(out / "mp-run", "1", w);
+  mp_args.insert(mp_args.end(), {"--variant", "mp"});
+  const auto mp_train = run_cli(mp_args);
+  EXPECT_EQ(mp_train.exit_code, 1);
+  EXPECT_NE(mp_train.err.find(": 1 instruction(s), but MP's rules score ids _0.._2 of every path"),
+            std::string::npos)
+      << mp_train.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "mp-run" / "checkpoint.pt"));
   const auto episodes = (w / "R2R" / "R2R_val_unseen.json").string();
   const auto run = [&](const std::filesystem::path& results, const std::string& variant) {
     return run_cli({"run", "--checkpoint", (out / "run" / "best.pt").string(), "--data", w.string(),

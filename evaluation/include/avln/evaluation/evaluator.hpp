@@ -47,6 +47,10 @@ namespace avln::evaluation {
 // "mp" or "envdrop" (avln::enum_name gives the name back); throws evaluation::Error naming the bad
 // value and the choices otherwise.
 Variant parse_variant(std::string_view name);
+// The id rules to score `dataset` (read from `file`) with: `name` "auto" picks mp when every path has
+// three instructions and envdrop otherwise; "mp" on a file with another instruction count throws
+// evaluation::Error(file, "path_id <id>", ...), since MP's rules would miss ids; "envdrop" always fits.
+Variant resolve_variant(std::string_view name, const graph::Dataset& dataset, const std::string& file);
 
 struct Options {
   Variant variant = Variant::mp;
