@@ -69,9 +69,9 @@ std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
   if (goals) {
     const evaluation::Evaluator ev(scans, dataset.episodes(), {.variant = variant});
     const auto s = ev.evaluate(results, o.out).summary;
+    const std::string rules(avln::enum_name(variant));
     std::printf("SR %.4f  SPL %.4f  NE %.3f  TL %.3f  OSR %.4f (%s rules, %zu scored)\n", s.success_rate,
-                s.spl, s.nav_error, s.length, s.oracle_success_rate, evaluation::variant_name(variant),
-                s.num_scored);
+                s.spl, s.nav_error, s.length, s.oracle_success_rate, rules.c_str(), s.num_scored);
     return s;
   }
   return std::nullopt;
