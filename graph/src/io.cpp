@@ -6,7 +6,6 @@
 #include <cstring>
 #include <fstream>
 #include <random>
-#include <sstream>
 
 namespace avln::graph {
 namespace {
@@ -56,15 +55,22 @@ bool ends_with_gz(const std::filesystem::path& path) { return path.extension() =
 }  // namespace
 
 std::string read_text_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::string text;
+  read_text_file(path, text);
+  return text;
+}
+
+void read_text_file(const std::filesystem::path& path, std::string& text) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw Error(path.string(), "", std::string("cannot open file: ") + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  std::string data = std::move(buffer).str();
-  if (data.size() >= 2 && static_cast<unsigned char>(data[0]) == 0x1f &&
-      static_cast<unsigned char>(data[1]) == 0x8b)
-    return gunzip(data, path.string());
-  return data;
+  // One read of the file's size (a string stream would copy the text twice).
+  text.resize(static_cast<std::size_t>(in.tellg()));
+  in.seekg(0);
+  if (!in.read(text.data(), static_cast<std::streamsize>(text.size())))
+    throw Error(path.string(), "", "read failed");
+  if (text.size() >= 2 && static_cast<unsigned char>(text[0]) == 0x1f &&
+      static_cast<unsigned char>(text[1]) == 0x8b)
+    text = gunzip(text, path.string());
 }
 
 void write_text_file_atomic(const std::filesystem::path& path, std::string_view content) {

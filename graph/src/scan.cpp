@@ -43,9 +43,9 @@ std::vector<std::uint8_t> bool_array(simdjson::dom::element e, std::size_t expec
 }  // namespace
 
 Scan Scan::parse(std::string_view json, std::string name, const std::string& source) {
-  simdjson::dom::parser parser;
-  std::string text(json);
-  auto root = detail::parse_json(parser, text, source);
+  // One parser per thread, kept from file to file: its buffers are reused rather than allocated anew.
+  thread_local simdjson::dom::parser parser;
+  auto root = detail::parse_json(parser, json, source);
   auto entries = detail::array(root, source, "top level");
   const std::size_t n = entries.size();
 
@@ -135,7 +135,9 @@ Scan Scan::load(const std::filesystem::path& file) {
   } else {
     name = file.stem().string();
   }
-  return parse(read_text_file(file), name, file.string());
+  thread_local std::string text;  // reused from file to file on this thread, like the parser
+  read_text_file(file, text);
+  return parse(text, name, file.string());
 }
 
 std::optional<VertexId> Scan::find(std::string_view viewpoint) const {

@@ -43,16 +43,18 @@ ScanSet ScanSet::load(const std::filesystem::path& dir, const std::vector<std::s
   std::unordered_set<std::string> seen;
   for (const auto& name : chosen)
     if (!seen.insert(name).second) throw Error(dir.string(), "scan " + name, "listed twice");
-  std::vector<Scan> scans;
-  scans.reserve(chosen.size());
-  for (const auto& name : chosen) {
-    const auto file = dir / (name + kSuffix);
-    if (!std::filesystem::exists(file))
-      throw Error(file.string(), "scan " + name, "connectivity file not found");
-    scans.push_back(Scan::load(file));
-  }
-  ScanSet set = from_scans(std::move(scans), threads);
+  // Each scan is parsed and its shortest paths computed on the same thread, one scan after another;
+  // the error of the first bad file in `chosen` order is the one thrown, whatever the thread timing.
+  ScanSet set;
   set.dir_ = dir;
+  set.scans_.resize(chosen.size());
+  detail::parallel_for(chosen.size(), threads, [&](std::size_t i) {
+    const auto file = dir / (chosen[i] + kSuffix);
+    if (!std::filesystem::exists(file))
+      throw Error(file.string(), "scan " + chosen[i], "connectivity file not found");
+    set.scans_[i].scan = std::make_unique<Scan>(Scan::load(file));
+    set.scans_[i].paths = std::make_unique<ShortestPaths>(*set.scans_[i].scan);
+  });
   return set;
 }
 

@@ -67,21 +67,25 @@ struct DijkstraWorkspace {
     return top;
   }
 
+  // Fills the rows of `source`: distances always, next hops and predecessors when not null.
   void run(const Scan& scan, VertexId source, double* dist, VertexId* next, VertexId* pred) {
     const std::size_t n = scan.size();
     const auto offsets = scan.offsets();
     const auto adjacency = scan.adjacency();
     const auto lengths = scan.lengths();
+    const bool trees = next != nullptr;
     std::fill(dist, dist + n, kInfinity);
-    std::fill(next, next + n, kNoVertex);
-    std::fill(pred, pred + n, kNoVertex);
+    if (trees) {
+      std::fill(next, next + n, kNoVertex);
+      std::fill(pred, pred + n, kNoVertex);
+    }
     position.assign(n, kAbsent);
     key.resize(n);
     heap.clear();
     if (offsets[source + 1] == offsets[source]) return;  // isolated or excluded: not a graph node
     std::uint32_t counter = 0;
     dist[source] = 0;
-    next[source] = source;
+    if (trees) next[source] = source;
     key[source] = {0.0, counter++};
     heap.push_back(source);
     position[source] = 0;
@@ -93,8 +97,10 @@ struct DijkstraWorkspace {
         const double candidate = du + lengths[e];
         if (candidate < dist[v]) {  // settled vertices can never improve (non-negative weights)
           dist[v] = candidate;
-          pred[v] = u;
-          next[v] = u == source ? v : next[u];  // next[u] is final once u is popped
+          if (trees) {
+            pred[v] = u;
+            next[v] = u == source ? v : next[u];  // next[u] is final once u is popped
+          }
           key[v] = {candidate, counter++};
           if (position[v] == kAbsent) {
             heap.push_back(v);
@@ -111,11 +117,22 @@ struct DijkstraWorkspace {
 
 ShortestPaths::ShortestPaths(const Scan& scan) : scan_(&scan), n_(scan.size()) {
   dist_.resize(n_ * n_);
-  next_.resize(n_ * n_);
-  pred_.resize(n_ * n_);
   DijkstraWorkspace workspace;
   for (std::size_t s = 0; s < n_; ++s)
-    workspace.run(scan, static_cast<VertexId>(s), &dist_[s * n_], &next_[s * n_], &pred_[s * n_]);
+    workspace.run(scan, static_cast<VertexId>(s), &dist_[s * n_], nullptr, nullptr);
+}
+
+const ShortestPaths::Trees& ShortestPaths::trees() const {
+  std::call_once(trees_->built, [this] {
+    Trees& t = *trees_;
+    t.next.resize(n_ * n_);
+    t.pred.resize(n_ * n_);
+    std::vector<double> dist(n_);  // the same values as dist_'s row: the same runs in the same order
+    DijkstraWorkspace workspace;
+    for (std::size_t s = 0; s < n_; ++s)
+      workspace.run(*scan_, static_cast<VertexId>(s), dist.data(), &t.next[s * n_], &t.pred[s * n_]);
+  });
+  return *trees_;
 }
 
 std::size_t ShortestPaths::index(VertexId from, VertexId to) const {
@@ -132,13 +149,21 @@ std::vector<VertexId> ShortestPaths::path(VertexId from, VertexId to) const {
                 "no path (isolated viewpoint or different component)");
   // Walk the shortest-path tree rooted at `from` (as networkx's paths[from][to]).
   std::vector<VertexId> out;
-  const VertexId* pred = &pred_[static_cast<std::size_t>(from) * n_];
+  const VertexId* pred = &trees().pred[static_cast<std::size_t>(from) * n_];
   for (VertexId v = to; v != from; v = pred[v]) out.push_back(v);
   out.push_back(from);
   std::reverse(out.begin(), out.end());
   return out;
 }
 
-VertexId ShortestPaths::next_hop(VertexId from, VertexId to) const { return next_[index(from, to)]; }
+VertexId ShortestPaths::next_hop(VertexId from, VertexId to) const {
+  const std::size_t i = index(from, to);
+  return trees().next[i];
+}
+
+VertexId ShortestPaths::predecessor(VertexId from, VertexId to) const {
+  const std::size_t i = index(from, to);
+  return trees().pred[i];
+}
 
 }  // namespace avln::graph

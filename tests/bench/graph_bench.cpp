@@ -25,11 +25,23 @@ void BM_Load90Scans(benchmark::State& state) {
 }
 BENCHMARK(BM_Load90Scans)->Unit(benchmark::kMillisecond);
 
-// Distances and next hops (the Python peers need separate runs: 1.67 s lengths, 4.16 s paths).
-void BM_AllPairs90Scans(benchmark::State& state) {
+// Distances only: what the constructor computes (networkx all_pairs_dijkstra_path_length: 1.67 s).
+void BM_AllPairsDistances90Scans(benchmark::State& state) {
   const auto scans = load_all();
   for (auto _ : state) {
     for (const auto& scan : scans) benchmark::DoNotOptimize(avln::graph::ShortestPaths(scan));
+  }
+}
+BENCHMARK(BM_AllPairsDistances90Scans)->Unit(benchmark::kMillisecond);
+
+// Distances and next hops: the first next_hop call builds the trees (networkx _path: 4.16 s).
+void BM_AllPairs90Scans(benchmark::State& state) {
+  const auto scans = load_all();
+  for (auto _ : state) {
+    for (const auto& scan : scans) {
+      const avln::graph::ShortestPaths paths(scan);
+      benchmark::DoNotOptimize(paths.next_hop(0, 0));
+    }
   }
 }
 BENCHMARK(BM_AllPairs90Scans)->Unit(benchmark::kMillisecond);

@@ -10,6 +10,8 @@ namespace avln::graph {
 
 // Reads a whole file; a gzip file (magic 1f 8b) is decompressed. Throws graph::Error naming the file.
 std::string read_text_file(const std::filesystem::path& path);
+// The same into `text`, whose memory is reused: a loop over many files reads each into one buffer.
+void read_text_file(const std::filesystem::path& path, std::string& text);
 
 // Writes `content` to `path` atomically (temporary file in the same folder, then rename). A path ending
 // in ".gz" is gzip-compressed. Throws graph::Error naming the file.

@@ -5,6 +5,10 @@
 // (d(u, v) comes from the Dijkstra run started at u), as networkx computes them, so they agree with
 // the Python values to the last bits or within 1e-13. Unreachable pairs, and any pair involving an
 // isolated viewpoint, have distance +infinity and next hop kNoVertex.
+// Cost: the constructor computes the distances only; the shortest-path trees behind next_hop,
+// predecessor and path are computed for all sources on the first call of one of them (the same
+// Dijkstra runs again, so the trees agree with the distances), as consumers such as the evaluator
+// and the graph statistics need distances only.
 // Lifetime: keeps a pointer to the scan, which must outlive it (constructing from a temporary does not
 // compile). Immutable once built: its const members may be called from any number of threads.
 #pragma once
@@ -12,6 +16,8 @@
 #include <avln/graph/scan.hpp>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -29,20 +35,26 @@ class ShortestPaths {
   // Second vertex of the shortest path from -> to; `to` itself when from == to; kNoVertex if unreachable.
   VertexId next_hop(VertexId from, VertexId to) const;
   // Vertex before `to` on path(from, to); kNoVertex when from == to or unreachable.
-  VertexId predecessor(VertexId from, VertexId to) const { return pred_[index(from, to)]; }
+  VertexId predecessor(VertexId from, VertexId to) const;
   // The shortest path, both ends included ([from] when from == to). Throws graph::Error if unreachable.
   std::vector<VertexId> path(VertexId from, VertexId to) const;
   // Row of distances from one source (n entries).
   const double* distances_from(VertexId from) const { return &dist_[index(from, 0)]; }
 
  private:
+  // The shortest-path trees rooted at every source, n x n like the distances.
+  struct Trees {
+    std::once_flag built;
+    std::vector<VertexId> next;  // first hop of the tree rooted at the source
+    std::vector<VertexId> pred;  // predecessor in the tree rooted at the source
+  };
   std::size_t index(VertexId from, VertexId to) const;
+  const Trees& trees() const;  // builds them on the first call (thread-safe)
 
   const Scan* scan_;
   std::size_t n_;
   std::vector<double> dist_;
-  std::vector<VertexId> next_;  // first hop of the tree rooted at the source
-  std::vector<VertexId> pred_;  // predecessor in the tree rooted at the source
+  std::unique_ptr<Trees> trees_ = std::make_unique<Trees>();  // a pointer, so that moves stay possible
 };
 
 // The length of a walk as the evaluator charges it (TL): the distances of consecutive entries summed,

@@ -20,11 +20,12 @@ template <class E = graph::Error>
   throw E(file, item, message);
 }
 
+// `text` is copied into the parser's own padded buffer, which a parser reused for many files keeps.
 template <class E = graph::Error>
-inline simdjson::dom::element parse_json(simdjson::dom::parser& parser, const std::string& text,
+inline simdjson::dom::element parse_json(simdjson::dom::parser& parser, std::string_view text,
                                          const std::string& file) {
   simdjson::dom::element root;
-  auto error = parser.parse(text).get(root);
+  auto error = parser.parse(text.data(), text.size()).get(root);
   if (error) fail<E>(file, "", std::string("not valid JSON (") + simdjson::error_message(error) + ")");
   return root;
 }
