@@ -16,6 +16,7 @@ std::string gunzip(const std::string& data, const std::string& source) {
   zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
   zs.avail_in = static_cast<uInt>(data.size());
   std::string out;
+  out.reserve(data.size() * 4);  // JSON usually inflates 4-10x: saves most of the regrowth copies
   char buffer[1 << 16];
   int rc = Z_OK;
   while (rc == Z_OK) {

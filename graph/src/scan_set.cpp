@@ -3,6 +3,8 @@
 #include <avln/graph/error.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/graph/scan_set.hpp>
+#include <exception>
+#include <numeric>
 #include <sstream>
 #include <unordered_set>
 
@@ -43,18 +45,38 @@ ScanSet ScanSet::load(const std::filesystem::path& dir, const std::vector<std::s
   std::unordered_set<std::string> seen;
   for (const auto& name : chosen)
     if (!seen.insert(name).second) throw Error(dir.string(), "scan " + name, "listed twice");
-  // Each scan is parsed and its shortest paths computed on the same thread, one scan after another;
-  // the error of the first bad file in `chosen` order is the one thrown, whatever the thread timing.
+  // Each scan is parsed and its shortest paths computed on the same thread. The largest files go
+  // first: the threads finish together, and each thread's parser and text buffer reach their final
+  // size on its first file. The error thrown is that of the first bad file in `chosen` order.
+  const std::size_t n = chosen.size();
+  std::vector<std::uintmax_t> bytes(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::error_code missing;
+    bytes[i] = std::filesystem::file_size(dir / (chosen[i] + kSuffix), missing);
+    if (missing) bytes[i] = 0;
+  }
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
   ScanSet set;
   set.dir_ = dir;
-  set.scans_.resize(chosen.size());
-  detail::parallel_for(chosen.size(), threads, [&](std::size_t i) {
-    const auto file = dir / (chosen[i] + kSuffix);
-    if (!std::filesystem::exists(file))
-      throw Error(file.string(), "scan " + chosen[i], "connectivity file not found");
-    set.scans_[i].scan = std::make_unique<Scan>(Scan::load(file));
-    set.scans_[i].paths = std::make_unique<ShortestPaths>(*set.scans_[i].scan);
+  set.scans_.resize(n);
+  std::vector<std::exception_ptr> failures(n);
+  detail::parallel_for(n, threads, [&](std::size_t k) {
+    const std::size_t i = order[k];
+    try {
+      const auto file = dir / (chosen[i] + kSuffix);
+      if (!std::filesystem::exists(file))
+        throw Error(file.string(), "scan " + chosen[i], "connectivity file not found");
+      set.scans_[i].scan = std::make_unique<Scan>(Scan::load(file));
+      set.scans_[i].paths = std::make_unique<ShortestPaths>(*set.scans_[i].scan);
+    } catch (...) {
+      failures[i] = std::current_exception();
+    }
   });
+  for (const auto& failure : failures)
+    if (failure) std::rethrow_exception(failure);
   return set;
 }
 
