@@ -280,6 +280,7 @@ struct ThrowingScorer : Scorer {
     if (steps++ == throw_at_step) throw std::runtime_error("scorer failed");
     for (const auto& o : obs) logits.push_back(Logits::Zero(o.stop_action() + 1));
   }
+  void reorder(std::span<const std::size_t>) override {}  // never called: no beam search here
   void end() override { ++ends; }
 };
 
