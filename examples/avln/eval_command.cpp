@@ -6,6 +6,7 @@
 #include <avln/graph/data/dataset.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <unordered_set>
 
@@ -41,6 +42,8 @@ void run_eval(EvalOptions o) {
   }
   if (o.results.empty()) throw evaluation::Error("", "RESULTS", "missing the results file argument");
   require_folder(o.connectivity, "--connectivity");
+  // The results file is read while the episodes and scans load; its errors still come after theirs.
+  auto results = std::async(std::launch::async, [&o] { return evaluation::read_results(o.results); });
   std::vector<graph::Episode> episodes;
   std::vector<std::string> scan_names;
   std::unordered_set<std::string> seen;
@@ -56,7 +59,7 @@ void run_eval(EvalOptions o) {
                                         {.variant = evaluation::parse_variant(o.variant),
                                          .dedupe = !o.no_dedupe,
                                          .allow_jumps = o.allow_jumps});
-  const auto out = evaluator.evaluate(evaluation::read_results(o.results), o.results);
+  const auto out = evaluator.evaluate(results.get(), o.results);
   for (const auto& warning : out.warnings) std::fprintf(stderr, "avln: warning: %s\n", warning.c_str());
   if (!o.per_item.empty()) evaluation::write_per_item(o.per_item, out.episodes);
   if (o.json) {
