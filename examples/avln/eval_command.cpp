@@ -54,7 +54,8 @@ void run_eval(EvalOptions o) {
     }
     episodes.insert(episodes.end(), data.episodes().begin(), data.episodes().end());
   }
-  const auto scans = graph::ScanSet::load(o.connectivity, scan_names);
+  // The evaluator reads the distance rows of the viewpoints it scores only.
+  const auto scans = graph::ScanSet::load(o.connectivity, scan_names, 0, graph::Distances::on_demand);
   const evaluation::Evaluator evaluator(scans, std::move(episodes),
                                         {.variant = evaluation::parse_variant(o.variant),
                                          .dedupe = !o.no_dedupe,

@@ -37,7 +37,7 @@ std::vector<std::string> list_scans(const std::filesystem::path& dir) {
 }
 
 ScanSet ScanSet::load(const std::filesystem::path& dir, const std::vector<std::string>& names,
-                      unsigned threads) {
+                      unsigned threads, Distances distances) {
   // Checked first: with `names` given, a missing folder would otherwise surface as its first file.
   if (!std::filesystem::is_directory(dir)) throw Error(dir.string(), "", "not a directory");
   std::vector<std::string> chosen = names.empty() ? list_scans(dir) : names;
@@ -70,7 +70,7 @@ ScanSet ScanSet::load(const std::filesystem::path& dir, const std::vector<std::s
       if (!std::filesystem::exists(file))
         throw Error(file.string(), "scan " + chosen[i], "connectivity file not found");
       set.scans_[i].scan = std::make_unique<Scan>(Scan::load(file));
-      set.scans_[i].paths = std::make_unique<ShortestPaths>(*set.scans_[i].scan);
+      set.scans_[i].paths = std::make_unique<ShortestPaths>(*set.scans_[i].scan, distances);
     } catch (...) {
       failures[i] = std::current_exception();
     }

@@ -115,11 +115,26 @@ struct DijkstraWorkspace {
 
 }  // namespace
 
-ShortestPaths::ShortestPaths(const Scan& scan) : scan_(&scan), n_(scan.size()) {
-  dist_.resize(n_ * n_);
+ShortestPaths::ShortestPaths(const Scan& scan, Distances distances)
+    : scan_(&scan),
+      n_(scan.size()),
+      dist_(new double[n_ * n_]),  // left untouched until a row is computed
+      row_ready_(new std::atomic<bool>[n_]) {
+  for (std::size_t s = 0; s < n_; ++s) row_ready_[s].store(false, std::memory_order_relaxed);
+  if (distances == Distances::on_demand) return;
   DijkstraWorkspace workspace;
-  for (std::size_t s = 0; s < n_; ++s)
+  for (std::size_t s = 0; s < n_; ++s) {
     workspace.run(scan, static_cast<VertexId>(s), &dist_[s * n_], nullptr, nullptr);
+    row_ready_[s].store(true, std::memory_order_release);
+  }
+}
+
+void ShortestPaths::compute_row(VertexId from) const {
+  const std::lock_guard<std::mutex> lock(*row_mutex_);
+  if (row_ready_[from].load(std::memory_order_acquire)) return;  // another thread was first
+  thread_local DijkstraWorkspace workspace;
+  workspace.run(*scan_, from, &dist_[static_cast<std::size_t>(from) * n_], nullptr, nullptr);
+  row_ready_[from].store(true, std::memory_order_release);
 }
 
 const ShortestPaths::Trees& ShortestPaths::trees() const {

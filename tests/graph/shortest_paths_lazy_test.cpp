@@ -1,14 +1,17 @@
-// ShortestPaths builds its next-hop and predecessor tables on first use, and ScanSet::load parses
-// its files out of list order: both must look as if neither happened.
+// ShortestPaths builds its next-hop and predecessor tables on first use (and, with
+// Distances::on_demand, each row of distances), and ScanSet::load parses its files out of list order:
+// all must look as if none of it happened.
 #include <gtest/gtest.h>
 
 #include <avln/graph/error.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "synthetic_scans.hpp"
 #include "test_data.hpp"
 
 namespace {
@@ -48,6 +51,39 @@ TEST(ShortestPathsLazy, FirstUseFromManyThreadsAgreesWithOneThread) {
     for (std::size_t i = 1; i < path.size(); ++i) length += scan.edge_length(path[i - 1], path[i]);
     EXPECT_NEAR(length, shared.distance(u, goal), 1e-9) << u;
   }
+}
+
+TEST(ShortestPathsLazy, DistanceRowsOnDemandFromManyThreadsEqualTheEagerOnes) {
+  const auto& world = avln::test::synthetic_scans();
+  for (std::size_t i = 0; i < world.scans.size(); ++i) {
+    const auto& scan = world.scans.scan_at(i);
+    const ShortestPaths eager(scan);
+    const ShortestPaths on_demand(scan, avln::graph::Distances::on_demand);
+    const VertexId n = static_cast<VertexId>(scan.size());
+    constexpr VertexId kThreads = 4;
+    std::vector<std::vector<double>> rows(kThreads);
+    std::vector<std::thread> pool;
+    for (VertexId t = 0; t < kThreads; ++t)
+      pool.emplace_back([&, t] {  // every thread reads every row: first uses race
+        for (VertexId u = 0; u < n; ++u)
+          for (VertexId v = t; v < n; v += kThreads) rows[t].push_back(on_demand.distance((u + t) % n, v));
+      });
+    for (auto& thread : pool) thread.join();
+    for (VertexId t = 0; t < kThreads; ++t) {
+      std::size_t k = 0;
+      for (VertexId u = 0; u < n; ++u)
+        for (VertexId v = t; v < n; v += kThreads) {
+          const double expected = eager.distance((u + t) % n, v);
+          ASSERT_TRUE(rows[t][k] == expected || (std::isinf(expected) && std::isinf(rows[t][k])))
+              << scan.name() << " " << u << " " << v;
+          ++k;
+        }
+    }
+    for (VertexId u = 0; u < n; ++u)
+      EXPECT_EQ(std::memcmp(on_demand.distances_from(u), eager.distances_from(u), n * sizeof(double)), 0);
+  }
+  EXPECT_THROW(ShortestPaths(world.scans.scan_at(0), avln::graph::Distances::on_demand).distance(0, 100000),
+               avln::graph::Error);
 }
 
 TEST(ScanSetLoad, FirstBadFileInListOrderIsReportedWhateverTheSizes) {

@@ -20,8 +20,9 @@ class ScanSet {
   // exists, else every `*_connectivity.json`. Shortest paths are computed for all of them (threads:
   // 0 = hardware concurrency). Throws graph::Error naming the file and item on bad input, and
   // graph::Error("<dir>", "", "not a directory") when `dir` is missing, whether or not `names` is given.
+  // `distances` says when each scan's rows of distances are computed (ShortestPaths).
   static ScanSet load(const std::filesystem::path& dir, const std::vector<std::string>& names = {},
-                      unsigned threads = 0);
+                      unsigned threads = 0, Distances distances = Distances::all);
   // Builds from scans already in memory.
   static ScanSet from_scans(std::vector<Scan> scans, unsigned threads = 0);
 

@@ -5,14 +5,17 @@
 // (d(u, v) comes from the Dijkstra run started at u), as networkx computes them, so they agree with
 // the Python values to the last bits or within 1e-13. Unreachable pairs, and any pair involving an
 // isolated viewpoint, have distance +infinity and next hop kNoVertex.
-// Cost: the constructor computes the distances only; the shortest-path trees behind next_hop,
-// predecessor and path are computed for all sources on the first call of one of them (the same
-// Dijkstra runs again, so the trees agree with the distances), as consumers such as the evaluator
-// and the graph statistics need distances only.
+// Cost: a row of distances (one Dijkstra run from its source) is computed when first read, unless
+// `Distances::all` (the default) computes every row in the constructor; the shortest-path trees behind
+// next_hop, predecessor and path are computed for all sources on the first call of one of them (the
+// same Dijkstra runs again, so the trees agree with the distances). Consumers such as the evaluator,
+// which reads the rows of a few sources only, construct with `Distances::on_demand`. Either way every
+// value is that of the same source-rooted run.
 // Lifetime: keeps a pointer to the scan, which must outlive it (constructing from a temporary does not
 // compile). Immutable once built: its const members may be called from any number of threads.
 #pragma once
 
+#include <atomic>
 #include <avln/graph/scan.hpp>
 #include <cstdint>
 #include <limits>
@@ -25,13 +28,19 @@ namespace avln::graph {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+// When ShortestPaths computes its rows of distances: all in the constructor, or each on first use.
+enum class Distances { all, on_demand };
+
 class ShortestPaths {
  public:
-  explicit ShortestPaths(const Scan& scan);
-  explicit ShortestPaths(const Scan&& scan) = delete;  // would keep a dangling pointer
+  explicit ShortestPaths(const Scan& scan, Distances distances = Distances::all);
+  explicit ShortestPaths(const Scan&& scan, Distances = Distances::all) = delete;  // would dangle
 
   std::size_t size() const noexcept { return n_; }
-  double distance(VertexId from, VertexId to) const { return dist_[index(from, to)]; }
+  double distance(VertexId from, VertexId to) const {
+    const std::size_t i = index(from, to);
+    return row(from)[i - static_cast<std::size_t>(from) * n_];
+  }
   // Second vertex of the shortest path from -> to; `to` itself when from == to; kNoVertex if unreachable.
   VertexId next_hop(VertexId from, VertexId to) const;
   // Vertex before `to` on path(from, to); kNoVertex when from == to or unreachable.
@@ -39,7 +48,10 @@ class ShortestPaths {
   // The shortest path, both ends included ([from] when from == to). Throws graph::Error if unreachable.
   std::vector<VertexId> path(VertexId from, VertexId to) const;
   // Row of distances from one source (n entries).
-  const double* distances_from(VertexId from) const { return &dist_[index(from, 0)]; }
+  const double* distances_from(VertexId from) const {
+    index(from, 0);
+    return row(from);
+  }
 
  private:
   // The shortest-path trees rooted at every source, n x n like the distances.
@@ -49,11 +61,19 @@ class ShortestPaths {
     std::vector<VertexId> pred;  // predecessor in the tree rooted at the source
   };
   std::size_t index(VertexId from, VertexId to) const;
+  // The distance row of an in-range source, computed on its first use (thread-safe).
+  const double* row(VertexId from) const {
+    if (!row_ready_[from].load(std::memory_order_acquire)) compute_row(from);
+    return &dist_[static_cast<std::size_t>(from) * n_];
+  }
+  void compute_row(VertexId from) const;
   const Trees& trees() const;  // builds them on the first call (thread-safe)
 
   const Scan* scan_;
   std::size_t n_;
-  std::vector<double> dist_;
+  std::unique_ptr<double[]> dist_;                  // n x n, a row filled when row_ready_ says so
+  std::unique_ptr<std::atomic<bool>[]> row_ready_;  // per source
+  std::unique_ptr<std::mutex> row_mutex_ = std::make_unique<std::mutex>();
   std::unique_ptr<Trees> trees_ = std::make_unique<Trees>();  // a pointer, so that moves stay possible
 };
 
