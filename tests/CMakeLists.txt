@@ -59,7 +59,7 @@ else()
 endif()
 add_test(NAME install.cli
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWITH_LEARN=${avln_with_learn}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/install_cli_test.cmake)
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/cli_test.cmake)
 set_tests_properties(install.cli PROPERTIES LABELS install TIMEOUT 300)
 if(TARGET examples_tests)
   add_dependencies(examples_tests avln)
