@@ -3,9 +3,11 @@
 // Usage: avln --help
 #include "commands.hpp"
 #include "learned_commands.hpp"
+#include "process_heap.hpp"
 #include "run_command_line.hpp"
 
 int main(int argc, char** argv) {
+  avln::cli::prepare_process_heap();
   CLI::App app{"avln: vision-language navigation on navigation graphs", "avln"};
   app.require_subcommand(1);
   avln::cli::add_graph_command(app);
