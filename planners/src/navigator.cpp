@@ -4,58 +4,85 @@
 #include <avln/planners/teacher.hpp>
 #include <avln/planners/trajectory_entry.hpp>
 #include <cmath>
-#include <exception>
 #include <string>
 
-namespace avln::planners {
-namespace {
+#include "navigation_episode.hpp"
 
-struct EpisodeRun {
-  const graph::Scan* scan = nullptr;
-  const graph::ShortestPaths* paths = nullptr;
-  graph::DiscreteMotion motion;
-  graph::VertexId goal = graph::kNoVertex;
-  graph::SimState state;
-  graph::Trajectory trajectory;
-  std::vector<graph::Candidate> candidates;
-  bool running = true;
-};
+namespace avln::planners {
+namespace detail {
 
 std::string episode_item(const graph::Episode& episode) { return "episode " + episode.instr_id; }
 
-// Closes the scorer's batch however run() leaves it: end() once after a begin() that returned. When an
-// exception is already on its way out, an exception of end() is dropped so that the first one reaches
-// the caller.
-class ScorerBatch {
- public:
-  ScorerBatch(Scorer& scorer, std::span<const graph::Episode> episodes) : scorer_(scorer) {
-    scorer_.begin(episodes);
+NavigationEpisode start_episode(const graph::ScanSet& scans, const graph::Episode& episode, bool needs_goal) {
+  if (!scans.contains(episode.scan))
+    throw Error(scans.directory().string(), episode_item(episode), "unknown scan " + episode.scan);
+  const auto& scan = scans.scan(episode.scan);
+  if (episode.path.empty()) throw Error(scan.name(), episode_item(episode), "empty path");
+  const auto start = scan.find(episode.start());
+  if (!start) throw Error(scan.name(), episode_item(episode), "unknown start viewpoint " + episode.start());
+  NavigationEpisode run{
+      &scan, &scans.paths(episode.scan), graph::DiscreteMotion(scan), graph::kNoVertex, {}, {}, {}, true};
+  if (episode.has_goal()) {
+    const auto goal = scan.find(episode.goal());
+    if (!goal) throw Error(scan.name(), episode_item(episode), "unknown goal viewpoint " + episode.goal());
+    run.goal = *goal;
+  } else if (needs_goal) {
+    throw Error(scan.name(), episode_item(episode), "teacher forcing needs an episode with a goal");
   }
-  ScorerBatch(const ScorerBatch&) = delete;
-  ScorerBatch& operator=(const ScorerBatch&) = delete;
-  ~ScorerBatch() noexcept(false) {
-    if (std::uncaught_exceptions() == exceptions_) {
-      scorer_.end();
-      return;
-    }
-    try {
-      scorer_.end();
-    } catch (...) {  // the exception in flight is the one to report
-    }
-  }
-
- private:
-  Scorer& scorer_;
-  int exceptions_ = std::uncaught_exceptions();
-};
-
-int teacher_action(const EpisodeRun& run) {
-  if (run.goal == graph::kNoVertex) return -1;
-  return static_cast<int>(
-      Teacher(*run.scan, *run.paths).candidate_index(run.candidates, run.state.viewpoint, run.goal));
+  run.state = run.motion.new_episode(*start, episode.heading, 0.0);
+  run.trajectory.push_back(trajectory_entry(scan, run.state));
+  return run;
 }
 
-}  // namespace
+StepObservation observe(const NavigationEpisode& run, const graph::SimState& state,
+                        const std::vector<graph::Candidate>& candidates, std::size_t slot,
+                        const graph::Episode& episode, const ObservationSource* features) {
+  StepObservation obs;
+  obs.slot = slot;
+  obs.episode = &episode;
+  obs.scan = run.scan;
+  obs.viewpoint = state.viewpoint;
+  obs.heading = state.heading;
+  obs.elevation = state.elevation;
+  obs.view_index = state.view_index;
+  obs.candidates = &candidates;
+  if (run.goal != graph::kNoVertex) {
+    obs.teacher_action = static_cast<int>(
+        Teacher(*run.scan, *run.paths).candidate_index(candidates, state.viewpoint, run.goal));
+    obs.distance_to_goal = run.paths->distance(state.viewpoint, run.goal);
+  }
+  if (features) features->fill(obs);
+  return obs;
+}
+
+void check_logits(std::span<const StepObservation> observations, std::span<const Logits> logits,
+                  const std::string& stage, const std::string& who) {
+  if (logits.size() != observations.size())
+    throw Error("", stage,
+                who + " returned " + std::to_string(logits.size()) + " logit vectors for " +
+                    std::to_string(observations.size()) + " episodes");
+  for (std::size_t j = 0; j < observations.size(); ++j) {
+    const auto& obs = observations[j];
+    if (logits[j].size() != obs.stop_action() + 1)
+      throw Error(obs.scan->name(), episode_item(*obs.episode) + " " + stage,
+                  who + " returned " + std::to_string(logits[j].size()) + " logits for " +
+                      std::to_string(obs.stop_action() + 1) + " actions");
+  }
+}
+
+int choose_action(Choice choice, const Logits& logits, int teacher, std::mt19937_64& rng) {
+  switch (choice) {
+    case Choice::teacher:
+      return teacher;
+    case Choice::sample:
+      return sample_action(logits, rng);
+    case Choice::argmax:
+      break;
+  }
+  return argmax_action(logits);
+}
+
+}  // namespace detail
 
 graph::SimState move_to_candidate(const graph::DiscreteMotion& motion, graph::SimState state,
                                   const graph::Candidate& target, graph::Trajectory& trajectory) {
@@ -116,31 +143,14 @@ Navigator::Navigator(const graph::ScanSet& scans, Scorer& scorer, Options option
 
 std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode> episodes,
                                                  NavigatorVisitor* visitor) {
-  std::vector<EpisodeRun> runs;
+  std::vector<detail::NavigationEpisode> runs;
   runs.reserve(episodes.size());
-  for (const auto& episode : episodes) {
-    if (!scans_->contains(episode.scan))
-      throw Error(scans_->directory().string(), episode_item(episode), "unknown scan " + episode.scan);
-    const auto& scan = scans_->scan(episode.scan);
-    if (episode.path.empty()) throw Error(scan.name(), episode_item(episode), "empty path");
-    const auto start = scan.find(episode.start());
-    if (!start) throw Error(scan.name(), episode_item(episode), "unknown start viewpoint " + episode.start());
-    EpisodeRun run{
-        &scan, &scans_->paths(episode.scan), graph::DiscreteMotion(scan), graph::kNoVertex, {}, {}, {}, true};
-    if (episode.has_goal()) {
-      const auto goal = scan.find(episode.goal());
-      if (!goal) throw Error(scan.name(), episode_item(episode), "unknown goal viewpoint " + episode.goal());
-      run.goal = *goal;
-    } else if (options_.choice == Choice::teacher) {
-      throw Error(scan.name(), episode_item(episode), "teacher forcing needs an episode with a goal");
-    }
-    run.state = run.motion.new_episode(*start, episode.heading, 0.0);
-    run.trajectory.push_back(trajectory_entry(scan, run.state));
-    runs.push_back(std::move(run));
-  }
+  for (const auto& episode : episodes)
+    runs.push_back(detail::start_episode(*scans_, episode, options_.choice == Choice::teacher));
 
-  const ScorerBatch batch(*scorer_, episodes);
-  const bool features = scorer_->needs_features();
+  scorer_->begin(episodes);
+  const detail::BatchGuard batch([this] { scorer_->end(); });
+  const ObservationSource* features = scorer_->needs_features() ? observations_ : nullptr;
   std::vector<StepObservation> observations;
   std::vector<Logits> logits;
   std::vector<int> actions;
@@ -155,48 +165,16 @@ std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode>
         continue;
       }
       run.candidates = graph::panorama_candidates(*run.scan, run.state.viewpoint, run.state.view_index);
-      StepObservation obs;
-      obs.slot = i;
-      obs.episode = &episodes[i];
-      obs.scan = run.scan;
-      obs.viewpoint = run.state.viewpoint;
-      obs.heading = run.state.heading;
-      obs.elevation = run.state.elevation;
-      obs.view_index = run.state.view_index;
-      obs.candidates = &run.candidates;
-      obs.teacher_action = teacher_action(run);
-      obs.distance_to_goal =
-          run.goal == graph::kNoVertex ? 0.0 : run.paths->distance(run.state.viewpoint, run.goal);
-      if (features) observations_->fill(obs);
-      observations.push_back(std::move(obs));
+      observations.push_back(detail::observe(run, run.state, run.candidates, i, episodes[i], features));
     }
     if (observations.empty()) break;
 
     logits.clear();
     scorer_->score(observations, logits);
-    if (logits.size() != observations.size())
-      throw Error("", "step " + std::to_string(step),
-                  "scorer returned " + std::to_string(logits.size()) + " logit vectors for " +
-                      std::to_string(observations.size()) + " episodes");
+    detail::check_logits(observations, logits, "step " + std::to_string(step), "scorer");
     actions.resize(observations.size());
-    for (std::size_t j = 0; j < observations.size(); ++j) {
-      const auto& obs = observations[j];
-      if (logits[j].size() != obs.stop_action() + 1)
-        throw Error(obs.scan->name(), episode_item(*obs.episode) + " step " + std::to_string(step),
-                    "scorer returned " + std::to_string(logits[j].size()) + " logits for " +
-                        std::to_string(obs.stop_action() + 1) + " actions");
-      switch (options_.choice) {
-        case Choice::teacher:
-          actions[j] = obs.teacher_action;
-          break;
-        case Choice::sample:
-          actions[j] = sample_action(logits[j], rng_);
-          break;
-        case Choice::argmax:
-          actions[j] = argmax_action(logits[j]);
-          break;
-      }
-    }
+    for (std::size_t j = 0; j < observations.size(); ++j)
+      actions[j] = detail::choose_action(options_.choice, logits[j], observations[j].teacher_action, rng_);
     if (visitor) visitor->on_step(step, observations, logits, actions);
 
     for (std::size_t j = 0; j < observations.size(); ++j) {

@@ -74,11 +74,11 @@ struct EntropyThresholds {
 };
 
 struct ActiveOptions {
-  Navigator::Options navigation;  // navigation choice, step limit, sampling seed
+  Navigator::Options navigation = {};  // navigation choice, step limit, sampling seed
   ExplorationGate gate = ExplorationGate::learned;
   Choice exploration_choice = Choice::argmax;  // the learned gate's and the exploration steps' choices
   int max_exploration_steps = 4;               // S >= 1
-  EntropyThresholds thresholds;                // the entropy gate's
+  EntropyThresholds thresholds = {};           // the entropy gate's
   Mover mover = Mover::lazy;
   // The paper counts the exploration made at the step where the agent stops; the released code drops
   // it from the trajectory (false).

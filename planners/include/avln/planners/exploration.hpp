@@ -104,9 +104,8 @@ class LookaheadExplorer final : public ExplorationPolicy {
 
  private:
   Scorer* navigation_;
-  std::size_t slots_ = 0;             // begin()'s slots
-  std::vector<std::size_t> fork_of_;  // per begin() slot: its fork's slot, or slots_ + npos-like none
-  std::vector<std::size_t> forked_;   // the begin() slots forked in this round, in fork order
+  std::size_t slots_ = 0;            // begin()'s slots
+  std::vector<std::size_t> forked_;  // the begin() slots forked in this round; fork i is slot slots_ + i
 };
 
 }  // namespace avln::planners
