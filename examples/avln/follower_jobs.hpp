@@ -30,12 +30,22 @@ struct TrainCliOptions {
   std::string variant = "auto";  // validation id rules (evaluation::resolve_variant)
 };
 
+// The released notebook's entropy-gate thresholds for navigation steps 0-6, then 3.0 (never exceeded).
+inline constexpr const char* kReleasedEntropyThresholds = "0.456,0.485,0.493,0.584,0.574,0.418,0.675,3.0...";
+
 struct RunCliOptions {
   std::string checkpoint, data, episodes, out;
   std::size_t batch = 64;
   int threads = 1;
   int max_steps = 35;
   std::string variant = "auto";  // or "mp" / "envdrop": the evaluation id rules of the summary
+  // Exploration (planners::ActiveNavigator); empty: the plain navigator.
+  std::string explore;
+  int explore_steps = 4;
+  std::string mover = "lazy";
+  std::string thresholds = kReleasedEntropyThresholds;
+  bool drop_stop_step_exploration = false;
+  std::string stats;  // STATS.json
 };
 
 // Trains into o.out, printing progress; throws avln::Error on bad input.

@@ -1,9 +1,13 @@
-// `avln run`: a trained follower (checkpoint) on R2R-format episodes, writing official results.
+// `avln run`: a trained follower (checkpoint) on R2R-format episodes, writing official results; with
+// --explore, the exploring navigator (planners::ActiveNavigator) and its statistics.
 #include <algorithm>
 #include <avln/evaluation/error.hpp>
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/evaluation/results.hpp>
 #include <avln/graph/data/dataset.hpp>
+#include <avln/graph/io.hpp>
+#include <avln/planners/active_navigator.hpp>
+#include <avln/planners/exploration_stats.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/observation_spec.hpp>
@@ -19,9 +23,39 @@
 #include "learned_commands.hpp"
 
 namespace avln::cli {
+namespace {
+
+// The exploring navigator's options from --explore and its companions; nullopt without --explore.
+// Throws policy::Error naming the option for a bad value.
+std::optional<planners::ActiveOptions> active_options(const RunCliOptions& o) {
+  if (o.explore.empty()) {
+    if (!o.stats.empty()) throw policy::Error("", "--stats", "needs --explore");
+    return std::nullopt;
+  }
+  planners::ActiveOptions a;
+  a.navigation = {.choice = planners::Choice::argmax, .max_steps = o.max_steps};
+  a.gate = parse_enum<planners::ExplorationGate>(o.explore).value();  // checked by the option
+  if (a.gate == planners::ExplorationGate::learned)
+    throw policy::Error(o.checkpoint, "--explore learned",
+                        "needs an active agent's checkpoint (avln train active); a follower explores with "
+                        "all, entropy, teacher or never");
+  if (o.explore_steps < 1)
+    throw policy::Error("", "--explore-steps", std::to_string(o.explore_steps) + ": must be at least 1");
+  a.max_exploration_steps = o.explore_steps;
+  a.mover = parse_enum<planners::Mover>(o.mover).value();
+  a.count_stop_step_exploration = !o.drop_stop_step_exploration;
+  if (a.gate == planners::ExplorationGate::entropy) {
+    a.thresholds = planners::EntropyThresholds::parse(o.thresholds, "--thresholds");
+    a.thresholds.require_steps(o.max_steps, "--thresholds");
+  }
+  return a;
+}
+
+}  // namespace
 
 std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
   policy::configure_process_runtime(o.threads);
+  const auto active = active_options(o);  // checked before anything is loaded, run or written
   const std::filesystem::path data = o.data;
   const auto dataset = graph::Dataset::load(o.episodes);
   const auto scans = graph::ScanSet::load(data / "connectivity", dataset.scans());
@@ -40,12 +74,27 @@ std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
     throw policy::Error(o.checkpoint, "observations", "feature size differs from the follower's");
   policy::check_observations(scans, *observations.features, dataset.episodes(), o.episodes);
   const auto start = std::chrono::steady_clock::now();
-  const auto results =
-      policy::run_follower(follower, scans, *observations.features, dataset.episodes(), o.batch, o.max_steps);
+  std::vector<graph::EpisodeResult> results;
+  std::optional<planners::ExplorationStats> stats;
+  if (!active) {
+    results = policy::run_follower(follower, scans, *observations.features, dataset.episodes(), o.batch,
+                                   o.max_steps);
+  } else {
+    follower.set_training(false);
+    planners::LookaheadExplorer lookahead(follower);
+    planners::ActiveNavigator nav(scans, follower, lookahead, *active, observations.features.get());
+    const auto runs = nav.run_all(dataset.episodes(), o.batch);
+    for (const auto& run : runs) results.push_back(run.result);
+    stats = planners::exploration_stats(runs, dataset.episodes(), scans);
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   evaluation::write_results(o.out, results);
   std::printf("%zu episodes in %.2f s (%.1f episodes/s) -> %s\n", results.size(), seconds,
               static_cast<double>(results.size()) / seconds, o.out.c_str());
+  if (stats) {
+    stats->print(stdout);
+    if (!o.stats.empty()) graph::write_text_file_atomic(o.stats, stats->to_json() + "\n");
+  }
   if (goals) {
     const evaluation::Evaluator ev(scans, dataset.episodes(), {.variant = variant});
     const auto s = ev.evaluate(results, o.out).summary;
@@ -72,6 +121,19 @@ void add_run_command(CLI::App& app) {
                   "evaluation id rules for the summary: auto (mp when every path has 3 instructions, else "
                   "envdrop) | mp | envdrop")
       ->check(CLI::IsMember({"auto", "mp", "envdrop"}));
+  cmd->add_option("--explore", o->explore,
+                  "explore before each move: " + enum_choices<planners::ExplorationGate>() +
+                      " (default: the plain navigator)")
+      ->check(CLI::IsMember({"learned", "all", "entropy", "teacher", "never"}));
+  cmd->add_option("--explore-steps", o->explore_steps, "S: exploration viewpoints per direction at most");
+  cmd->add_option("--mover", o->mover, "how the body walks the plan: " + enum_choices<planners::Mover>())
+      ->check(CLI::IsMember({"lazy", "go-back", "released"}));
+  cmd->add_option("--thresholds", o->thresholds,
+                  "entropy gate, per navigation step; a trailing ... repeats the last (default: the released "
+                  "notebook's)");
+  cmd->add_flag("--drop-stop-step-exploration", o->drop_stop_step_exploration,
+                "leave the exploration of the stopping step out of the walk (the released code)");
+  cmd->add_option("--stats", o->stats, "write the exploration statistics (JSON)");
   cmd->callback([o] { run_follower(*o); });
 }
 
