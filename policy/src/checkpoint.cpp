@@ -57,8 +57,11 @@ CheckpointReader::CheckpointReader(const std::filesystem::path& file, const std:
                 "format " + std::to_string(format.toInt()) + ", this avln reads format " +
                     std::to_string(kCheckpointFormat));
   const auto stored = string("avln/kind");
+  const auto a = [](const std::string& word) {
+    return std::string(word.find_first_of("aeiou") == 0 ? "an " : "a ") + word;
+  };
   if (stored != kind)
-    throw Error(file_, "avln/kind", "a " + stored + " checkpoint, expected a " + kind + " checkpoint");
+    throw Error(file_, "avln/kind", a(stored) + " checkpoint, expected " + a(kind) + " checkpoint");
   observations_ = ObservationSpec::from_json(string("avln/observations"), file_);
 }
 

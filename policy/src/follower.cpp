@@ -31,6 +31,7 @@ FollowerNetImpl::FollowerNetImpl(const FollowerConfig& c) {
 
 FollowerNet& FollowerAccess::net(Follower& follower) { return follower.impl_->net; }
 const Follower::Impl& FollowerAccess::impl(const Follower& follower) { return *follower.impl_; }
+Follower::Impl& FollowerAccess::state(Follower& follower) { return *follower.impl_; }
 void FollowerAccess::attach(Follower& follower, StepRecorder* recorder) {
   follower.impl_->recorder = recorder;
 }
@@ -151,91 +152,16 @@ std::size_t Follower::parameter_count() const {
 
 void Follower::begin(std::span<const graph::Episode> episodes) {
   auto& m = *impl_;
-  const auto vocab = static_cast<std::int64_t>(m.config.vocabulary.size());
-  std::vector<std::vector<std::int64_t>> encoded;
-  std::vector<std::int64_t> lengths;
-  std::int64_t width = 1;
-  m.instr_ids.clear();
-  for (const auto& episode : episodes) {
-    auto ids = m.encode(episode.instruction);
-    if (ids.size() > static_cast<std::size_t>(m.config.max_instruction_length))
-      ids.resize(m.config.max_instruction_length);
-    std::int64_t length = 0;
-    while (length < static_cast<std::int64_t>(ids.size()) && ids[length] != 0) ++length;
-    if (length < 3) throw Error("", item_of(&episode), "the instruction encodes to fewer than 3 tokens");
-    for (auto id : ids)
-      if (id < 0 || id >= vocab)
-        throw Error("", item_of(&episode),
-                    "token " + std::to_string(id) + " outside the follower's vocabulary of " +
-                        std::to_string(vocab) + " tokens");
-    width = std::max(width, length);
-    lengths.push_back(length);
-    encoded.push_back(std::move(ids));
-    m.instr_ids.push_back(episode.instr_id);
-  }
-  auto tokens = torch::zeros({static_cast<std::int64_t>(episodes.size()), width}, torch::kLong);
-  auto t = tokens.accessor<std::int64_t, 2>();
-  for (std::size_t i = 0; i < encoded.size(); ++i)
-    for (std::int64_t k = 0; k < lengths[i]; ++k) t[static_cast<std::int64_t>(i)][k] = encoded[i][k];
-  const torch::AutoGradMode grad_mode(m.recorder && m.recorder->keep_graph);
-  std::tie(m.ctx, m.h_tilde, m.c) = m.net->encoder(tokens, torch::tensor(lengths, torch::kLong));
-  m.lang_mask = tokens.eq(0);
+  detail::begin_batch(m, episodes, m.recorder && m.recorder->keep_graph);
   if (m.recorder) m.recorder->steps.clear();
 }
 
 void Follower::score(std::span<const planners::StepObservation> observations,
                      std::vector<planners::Logits>& logits) {
   auto& m = *impl_;
-  const auto n = static_cast<std::int64_t>(observations.size());
-  const std::int64_t f = m.config.feature_size;
-  std::int64_t width = 0;
-  std::vector<std::int64_t> slots;
-  std::vector<double> headings, elevations;
-  for (const auto& obs : observations) {
-    if (obs.slot >= m.instr_ids.size())
-      throw Error("", "slot " + std::to_string(obs.slot),
-                  "beyond the " + std::to_string(m.instr_ids.size()) + " slots of the batch");
-    if (obs.panorama.rows() != graph::kViewCount || obs.panorama.cols() != f ||
-        obs.candidate_features.cols() != f || obs.candidate_features.rows() != obs.stop_action() + 1)
-      throw Error("", item_of(obs.episode),
-                  "observation " + obs.scan->viewpoint_id(obs.viewpoint) + ": features of shape " +
-                      std::to_string(obs.panorama.rows()) + "x" + std::to_string(obs.panorama.cols()) +
-                      " and " + std::to_string(obs.candidate_features.rows()) + "x" +
-                      std::to_string(obs.candidate_features.cols()) + ", the follower expects 36x" +
-                      std::to_string(f) + " and " + std::to_string(obs.stop_action() + 1) + "x" +
-                      std::to_string(f));
-    width = std::max<std::int64_t>(width, obs.stop_action() + 1);
-    slots.push_back(static_cast<std::int64_t>(obs.slot));
-    headings.push_back(obs.heading);
-    elevations.push_back(obs.elevation);
-  }
-  auto panorama = torch::empty({n, graph::kViewCount, f});
-  auto candidates = torch::zeros({n, width, f});
-  auto padding = torch::zeros({n, width}, torch::kBool);
-  auto pad = padding.accessor<bool, 2>();
-  for (std::int64_t j = 0; j < n; ++j) {
-    const auto& obs = observations[j];
-    std::memcpy(panorama[j].data_ptr<float>(), obs.panorama.data(), sizeof(float) * graph::kViewCount * f);
-    std::memcpy(candidates[j].data_ptr<float>(), obs.candidate_features.data(),
-                sizeof(float) * (obs.stop_action() + 1) * f);
-    for (std::int64_t k = obs.stop_action() + 1; k < width; ++k) pad[j][k] = true;
-  }
-  const torch::AutoGradMode grad_mode(m.recorder && m.recorder->keep_graph);
-  const auto index = torch::tensor(slots, torch::kLong);
-  const auto step =
-      m.net->decoder(detail::angle_features(headings, elevations, m.config.angle_size), panorama, candidates,
-                     m.h_tilde.index_select(0, index), m.c.index_select(0, index),
-                     m.ctx.index_select(0, index), m.lang_mask.index_select(0, index));
-  m.h_tilde = m.h_tilde.index_copy(0, index, step.h_tilde);
-  m.c = m.c.index_copy(0, index, step.c);
-  const auto masked = step.logits.masked_fill(padding, -std::numeric_limits<float>::infinity());
-  const auto values = masked.detach().contiguous();
-  logits.resize(observations.size());
-  for (std::int64_t j = 0; j < n; ++j) {
-    const int k = observations[j].stop_action() + 1;
-    logits[j] = Eigen::Map<const planners::Logits>(values[j].data_ptr<float>(), k);
-  }
-  if (m.recorder) m.recorder->steps.push_back({index, masked, step.h});
+  const auto step = detail::score_step(m, observations, m.recorder && m.recorder->keep_graph);
+  detail::copy_logits(step.logits, observations, logits);
+  if (m.recorder) m.recorder->steps.push_back({step.slots, step.logits, step.h});
 }
 
 void Follower::reorder(std::span<const std::size_t> parents) {
@@ -271,6 +197,94 @@ Follower Follower::load(const std::filesystem::path& file, InstructionEncoder en
 }
 
 namespace detail {
+
+void begin_batch(Follower::Impl& m, std::span<const graph::Episode> episodes, bool keep_graph) {
+  const auto vocab = static_cast<std::int64_t>(m.config.vocabulary.size());
+  std::vector<std::vector<std::int64_t>> encoded;
+  std::vector<std::int64_t> lengths;
+  std::int64_t width = 1;
+  m.instr_ids.clear();
+  for (const auto& episode : episodes) {
+    auto ids = m.encode(episode.instruction);
+    if (ids.size() > static_cast<std::size_t>(m.config.max_instruction_length))
+      ids.resize(m.config.max_instruction_length);
+    std::int64_t length = 0;
+    while (length < static_cast<std::int64_t>(ids.size()) && ids[length] != 0) ++length;
+    if (length < 3) throw Error("", item_of(&episode), "the instruction encodes to fewer than 3 tokens");
+    for (auto id : ids)
+      if (id < 0 || id >= vocab)
+        throw Error("", item_of(&episode),
+                    "token " + std::to_string(id) + " outside the follower's vocabulary of " +
+                        std::to_string(vocab) + " tokens");
+    width = std::max(width, length);
+    lengths.push_back(length);
+    encoded.push_back(std::move(ids));
+    m.instr_ids.push_back(episode.instr_id);
+  }
+  auto tokens = torch::zeros({static_cast<std::int64_t>(episodes.size()), width}, torch::kLong);
+  auto t = tokens.accessor<std::int64_t, 2>();
+  for (std::size_t i = 0; i < encoded.size(); ++i)
+    for (std::int64_t k = 0; k < lengths[i]; ++k) t[static_cast<std::int64_t>(i)][k] = encoded[i][k];
+  const torch::AutoGradMode grad_mode(keep_graph);
+  std::tie(m.ctx, m.h_tilde, m.c) = m.net->encoder(tokens, torch::tensor(lengths, torch::kLong));
+  m.lang_mask = tokens.eq(0);
+}
+
+ScoredStep score_step(Follower::Impl& m, std::span<const planners::StepObservation> observations,
+                      bool keep_graph) {
+  const auto n = static_cast<std::int64_t>(observations.size());
+  const std::int64_t f = m.config.feature_size;
+  std::int64_t width = 0;
+  std::vector<std::int64_t> slots;
+  std::vector<double> headings, elevations;
+  for (const auto& obs : observations) {
+    if (obs.slot >= m.instr_ids.size())
+      throw Error("", "slot " + std::to_string(obs.slot),
+                  "beyond the " + std::to_string(m.instr_ids.size()) + " slots of the batch");
+    if (obs.panorama.rows() != graph::kViewCount || obs.panorama.cols() != f ||
+        obs.candidate_features.cols() != f || obs.candidate_features.rows() != obs.stop_action() + 1)
+      throw Error("", item_of(obs.episode),
+                  "observation " + obs.scan->viewpoint_id(obs.viewpoint) + ": features of shape " +
+                      std::to_string(obs.panorama.rows()) + "x" + std::to_string(obs.panorama.cols()) +
+                      " and " + std::to_string(obs.candidate_features.rows()) + "x" +
+                      std::to_string(obs.candidate_features.cols()) + ", the follower expects 36x" +
+                      std::to_string(f) + " and " + std::to_string(obs.stop_action() + 1) + "x" +
+                      std::to_string(f));
+    width = std::max<std::int64_t>(width, obs.stop_action() + 1);
+    slots.push_back(static_cast<std::int64_t>(obs.slot));
+    headings.push_back(obs.heading);
+    elevations.push_back(obs.elevation);
+  }
+  auto panorama = torch::empty({n, graph::kViewCount, f});
+  auto candidates = torch::zeros({n, width, f});
+  auto padding = torch::zeros({n, width}, torch::kBool);
+  auto pad = padding.accessor<bool, 2>();
+  for (std::int64_t j = 0; j < n; ++j) {
+    const auto& obs = observations[j];
+    std::memcpy(panorama[j].data_ptr<float>(), obs.panorama.data(), sizeof(float) * graph::kViewCount * f);
+    std::memcpy(candidates[j].data_ptr<float>(), obs.candidate_features.data(),
+                sizeof(float) * (obs.stop_action() + 1) * f);
+    for (std::int64_t k = obs.stop_action() + 1; k < width; ++k) pad[j][k] = true;
+  }
+  const torch::AutoGradMode grad_mode(keep_graph);
+  const auto index = torch::tensor(slots, torch::kLong);
+  auto step = m.net->decoder(detail::angle_features(headings, elevations, m.config.angle_size), panorama,
+                             candidates, m.h_tilde.index_select(0, index), m.c.index_select(0, index),
+                             m.ctx.index_select(0, index), m.lang_mask.index_select(0, index));
+  m.h_tilde = m.h_tilde.index_copy(0, index, step.h_tilde);
+  m.c = m.c.index_copy(0, index, step.c);
+  const auto masked = step.logits.masked_fill(padding, -std::numeric_limits<float>::infinity());
+  return {index, masked, step.h, step.h_tilde, step.query, step.candidates};
+}
+
+void copy_logits(const torch::Tensor& logits, std::span<const planners::StepObservation> observations,
+                 std::vector<planners::Logits>& out) {
+  const auto values = logits.detach().contiguous();
+  out.resize(observations.size());
+  for (std::size_t j = 0; j < observations.size(); ++j)
+    out[j] = Eigen::Map<const planners::Logits>(values[static_cast<std::int64_t>(j)].data_ptr<float>(),
+                                                observations[j].stop_action() + 1);
+}
 
 void write_follower(CheckpointWriter& w, const Follower& follower) {
   const auto& impl = FollowerAccess::impl(follower);

@@ -32,19 +32,40 @@ struct StepRecord {
   torch::Tensor h;       // A x H decoder LSTM output (critic input)
 };
 
+// One decoder step of a batch (what Follower::score computes), for the running slots of that step.
+struct ScoredStep {
+  torch::Tensor slots;       // A (int64)
+  torch::Tensor logits;      // A x C, padding = -inf
+  torch::Tensor h;           // A x H decoder LSTM output
+  torch::Tensor h_tilde;     // A x H the navigation state after the step
+  torch::Tensor query;       // A x F candidate query: logits = candidates . query
+  torch::Tensor candidates;  // A x C x F as scored (feature dropout applied in training)
+};
+
 struct StepRecorder {
   bool keep_graph = true;  // false: records without autograd history (evaluation losses)
   std::vector<StepRecord> steps;
 };
 
-// What the trainer may reach of a Follower.
+// What the trainer and the active agent may reach of a Follower.
 struct FollowerAccess {
   static FollowerNet& net(Follower& follower);
   static const Follower::Impl& impl(const Follower& follower);
+  static Follower::Impl& state(Follower& follower);
   // Attaches (or with nullptr detaches) the recorder that score() appends to; while attached, begin()
   // and score() keep the autograd graph.
   static void attach(Follower& follower, StepRecorder* recorder);
 };
+
+// Follower::begin and Follower::score without the recorder: encode the instructions (slots 0..N-1) and
+// run one decoder step, updating the batch state of `m`; autograd history is kept when keep_graph.
+// Errors as Follower::begin / Follower::score.
+void begin_batch(Follower::Impl& m, std::span<const graph::Episode> episodes, bool keep_graph);
+ScoredStep score_step(Follower::Impl& m, std::span<const planners::StepObservation> observations,
+                      bool keep_graph);
+// Row j of `logits` (its first K_j + 1 entries) as out[j].
+void copy_logits(const torch::Tensor& logits, std::span<const planners::StepObservation> observations,
+                 std::vector<planners::Logits>& out);
 
 class CheckpointWriter;
 class CheckpointReader;

@@ -80,9 +80,10 @@ DecoderStep AttentionDecoderImpl::forward(const torch::Tensor& action, const tor
   const auto x = feat_att(drop(h_tilde), feature_drop(panorama), torch::Tensor(), false).second;
   auto [h, c1] = lstm(torch::cat({e, x}, 1), std::make_tuple(h_tilde, c));  // h~ is the recurrent hidden
   auto h_tilde1 = lang_att(drop(h), ctx, lang_mask, true).first;
-  const auto q = candidate_query(drop(h_tilde1));
-  auto logits = torch::bmm(feature_drop(candidates), q.unsqueeze(2)).squeeze(2);
-  return {h, c1, h_tilde1, logits};
+  auto q = candidate_query(drop(h_tilde1));
+  auto seen = feature_drop(candidates);
+  auto logits = torch::bmm(seen, q.unsqueeze(2)).squeeze(2);
+  return {h, c1, h_tilde1, logits, q, seen};
 }
 
 torch::Tensor angle_features(const std::vector<double>& headings, const std::vector<double>& elevations,

@@ -56,10 +56,12 @@ struct DecoderOptions {
 };
 
 struct DecoderStep {
-  torch::Tensor h;        // LSTM output (critic input)
-  torch::Tensor c;        // cell
-  torch::Tensor h_tilde;  // attention output, the carried hidden state
-  torch::Tensor logits;   // A x C raw candidate scores
+  torch::Tensor h;           // LSTM output (critic input)
+  torch::Tensor c;           // cell
+  torch::Tensor h_tilde;     // attention output, the carried hidden state
+  torch::Tensor logits;      // A x C raw candidate scores
+  torch::Tensor query;       // A x F: W_c dropout(h~'), logits = candidates . query
+  torch::Tensor candidates;  // A x C x F as scored (feature dropout applied in training)
 };
 
 // One step: attend over the panorama, LSTM cell, attend over the instruction, score the candidates.

@@ -112,7 +112,7 @@ TEST(Follower, CheckpointOfAnotherKindIsAnError) {
   test::write_file(dir / "explorer.pt", bytes);
   const auto what = test::error_of<Error>([&] { Follower::load(dir / "explorer.pt", {}); });
   EXPECT_EQ(what, (dir / "explorer.pt").string() +
-                      ": avln/kind: a explorer checkpoint, expected a follower checkpoint");
+                      ": avln/kind: an explorer checkpoint, expected a follower checkpoint");
 }
 
 TEST(Follower, CheckpointOfAnotherFormatIsAnError) {
