@@ -1,5 +1,5 @@
 // The follower jobs behind `avln train follower` and `avln run`, shared with `avln demo`.
-// Usage: avln::cli::train_follower(options);  auto summary = avln::cli::run_follower(run_options);
+// Usage: avln::cli::train_follower(options);  auto summary = avln::cli::run_checkpoint(run_options);
 #pragma once
 
 #include <avln/evaluation/evaluator.hpp>
@@ -50,7 +50,8 @@ struct RunCliOptions {
 
 // Trains into o.out, printing progress; throws avln::Error on bad input.
 void train_follower(const TrainCliOptions& o);
-// Runs a checkpoint on o.episodes, writes o.out; the summary when every episode has a goal.
-std::optional<evaluation::Summary> run_follower(const RunCliOptions& o);
+// Runs a follower or active-agent checkpoint on o.episodes, writes o.out; the summary when every
+// episode has a goal.
+std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o);
 
 }  // namespace avln::cli

@@ -1,5 +1,5 @@
-// `avln run`: a trained follower (checkpoint) on R2R-format episodes, writing official results; with
-// --explore, the exploring navigator (planners::ActiveNavigator) and its statistics.
+// `avln run`: a trained follower or active agent (checkpoint) on R2R-format episodes, writing official
+// results; with exploration (--explore, or an active agent), planners::ActiveNavigator and its statistics.
 #include <algorithm>
 #include <avln/evaluation/error.hpp>
 #include <avln/evaluation/evaluator.hpp>
@@ -8,6 +8,8 @@
 #include <avln/graph/io.hpp>
 #include <avln/planners/active_navigator.hpp>
 #include <avln/planners/exploration_stats.hpp>
+#include <avln/policy/active_agent.hpp>
+#include <avln/policy/checkpoint_kind.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/observation_spec.hpp>
@@ -25,22 +27,25 @@
 namespace avln::cli {
 namespace {
 
-// The exploring navigator's options from --explore and its companions; nullopt without --explore.
-// Throws policy::Error naming the option for a bad value.
-std::optional<planners::ActiveOptions> active_options(const RunCliOptions& o) {
-  if (o.explore.empty()) {
-    if (!o.stats.empty()) throw policy::Error("", "--stats", "needs --explore");
+// The exploring navigator's options from --explore and its companions; nullopt for the plain navigator
+// (a follower without --explore). An active agent's checkpoint explores with its learned gate unless
+// --explore says otherwise. Throws policy::Error naming the option for a bad value.
+std::optional<planners::ActiveOptions> active_options(const RunCliOptions& o, bool active_checkpoint) {
+  if (o.explore_steps < 1)
+    throw policy::Error("", "--explore-steps", std::to_string(o.explore_steps) + ": must be at least 1");
+  const std::string explore = o.explore.empty() && active_checkpoint ? "learned" : o.explore;
+  if (explore.empty()) {
+    if (!o.stats.empty())
+      throw policy::Error("", "--stats", "needs --explore (or an active agent's checkpoint)");
     return std::nullopt;
   }
   planners::ActiveOptions a;
   a.navigation = {.choice = planners::Choice::argmax, .max_steps = o.max_steps};
-  a.gate = parse_enum<planners::ExplorationGate>(o.explore).value();  // checked by the option
-  if (a.gate == planners::ExplorationGate::learned)
+  a.gate = parse_enum<planners::ExplorationGate>(explore).value();  // checked by the option
+  if (a.gate == planners::ExplorationGate::learned && !active_checkpoint)
     throw policy::Error(o.checkpoint, "--explore learned",
                         "needs an active agent's checkpoint (avln train active); a follower explores with "
                         "all, entropy, teacher or never");
-  if (o.explore_steps < 1)
-    throw policy::Error("", "--explore-steps", std::to_string(o.explore_steps) + ": must be at least 1");
   a.max_exploration_steps = o.explore_steps;
   a.mover = parse_enum<planners::Mover>(o.mover).value();
   a.count_stop_step_exploration = !o.drop_stop_step_exploration;
@@ -51,11 +56,40 @@ std::optional<planners::ActiveOptions> active_options(const RunCliOptions& o) {
   return a;
 }
 
+// The model of a checkpoint, loaded with the encoder of its stored vocabulary: a follower, or an
+// active agent (the follower's network and the learned explorer).
+struct Model {
+  std::optional<policy::Follower> follower;
+  std::optional<policy::ActiveAgent> agent;
+
+  const policy::FollowerConfig& config() const {
+    return agent ? agent->follower_config() : follower->config();
+  }
+  planners::Scorer& scorer() { return agent ? static_cast<planners::Scorer&>(*agent) : *follower; }
+};
+
+Model load_model(const std::string& checkpoint, bool active) {
+  // Loaded once to read the config, then again with the encoder of the stored vocabulary.
+  auto encoder = [&checkpoint](const policy::FollowerConfig& config) {
+    return policy::vocabulary_encoder(policy::follower_vocabulary(config, checkpoint),
+                                      static_cast<std::size_t>(config.max_instruction_length));
+  };
+  Model m;
+  if (active) {
+    m.agent = policy::ActiveAgent::load(checkpoint,
+                                        encoder(policy::ActiveAgent::load(checkpoint, {}).follower_config()));
+  } else {
+    m.follower = policy::Follower::load(checkpoint, encoder(policy::Follower::load(checkpoint, {}).config()));
+  }
+  return m;
+}
+
 }  // namespace
 
-std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
+std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
   policy::configure_process_runtime(o.threads);
-  const auto active = active_options(o);  // checked before anything is loaded, run or written
+  const bool active_checkpoint = policy::checkpoint_kind(o.checkpoint) == "active";
+  const auto active = active_options(o, active_checkpoint);  // checked before anything is run or written
   const std::filesystem::path data = o.data;
   const auto dataset = graph::Dataset::load(o.episodes);
   const auto scans = graph::ScanSet::load(data / "connectivity", dataset.scans());
@@ -63,26 +97,25 @@ std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
   bool goals = !dataset.episodes().empty();
   for (const auto& e : dataset.episodes()) goals = goals && e.has_goal();
   const auto variant = evaluation::resolve_variant(o.variant, dataset, o.episodes);
-  // Load once to read the config, then again with the encoder of the stored vocabulary.
-  auto follower = policy::Follower::load(o.checkpoint, {});
-  auto vocabulary = policy::follower_vocabulary(follower.config(), o.checkpoint);
-  follower = policy::Follower::load(
-      o.checkpoint, policy::vocabulary_encoder(
-                        vocabulary, static_cast<std::size_t>(follower.config().max_instruction_length)));
-  const auto observations = policy::build_observations(follower.config().observations, data / "BBox", scans);
-  if (observations.features->feature_size() != follower.config().feature_size)
-    throw policy::Error(o.checkpoint, "observations", "feature size differs from the follower's");
+  Model model = load_model(o.checkpoint, active_checkpoint);
+  const auto observations = policy::build_observations(model.config().observations, data / "BBox", scans);
+  if (observations.features->feature_size() != model.config().feature_size)
+    throw policy::Error(o.checkpoint, "observations", "feature size differs from the checkpoint's");
   policy::check_observations(scans, *observations.features, dataset.episodes(), o.episodes);
   const auto start = std::chrono::steady_clock::now();
   std::vector<graph::EpisodeResult> results;
   std::optional<planners::ExplorationStats> stats;
   if (!active) {
-    results = policy::run_follower(follower, scans, *observations.features, dataset.episodes(), o.batch,
-                                   o.max_steps);
+    results = policy::run_follower(*model.follower, scans, *observations.features, dataset.episodes(),
+                                   o.batch, o.max_steps);
   } else {
-    follower.set_training(false);
-    planners::LookaheadExplorer lookahead(follower);
-    planners::ActiveNavigator nav(scans, follower, lookahead, *active, observations.features.get());
+    if (model.agent) model.agent->set_training(false);
+    if (model.follower) model.follower->set_training(false);
+    std::optional<planners::LookaheadExplorer> lookahead;
+    if (model.follower) lookahead.emplace(*model.follower);
+    planners::ExplorationPolicy& explorer =
+        model.agent ? static_cast<planners::ExplorationPolicy&>(*model.agent) : *lookahead;
+    planners::ActiveNavigator nav(scans, model.scorer(), explorer, *active, observations.features.get());
     const auto runs = nav.run_all(dataset.episodes(), o.batch);
     for (const auto& run : runs) results.push_back(run.result);
     stats = planners::exploration_stats(runs, dataset.episodes(), scans);
@@ -109,7 +142,8 @@ std::optional<evaluation::Summary> run_follower(const RunCliOptions& o) {
 void add_run_command(CLI::App& app) {
   auto o = std::make_shared<RunCliOptions>();
   auto* cmd = add_learned_subcommand(app, "run");
-  cmd->add_option("--checkpoint", o->checkpoint, "follower checkpoint (best.pt or checkpoint.pt of a run)")
+  cmd->add_option("--checkpoint", o->checkpoint,
+                  "follower or active-agent checkpoint (best.pt or checkpoint.pt of a run)")
       ->required();
   cmd->add_option("--data", o->data, "folder with connectivity/ and BBox/")->required();
   cmd->add_option("--episodes", o->episodes, "R2R-format file")->required();
@@ -123,7 +157,7 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "mp", "envdrop"}));
   cmd->add_option("--explore", o->explore,
                   "explore before each move: " + enum_choices<planners::ExplorationGate>() +
-                      " (default: the plain navigator)")
+                      " (default: learned for an active agent, the plain navigator for a follower)")
       ->check(CLI::IsMember({"learned", "all", "entropy", "teacher", "never"}));
   cmd->add_option("--explore-steps", o->explore_steps, "S: exploration viewpoints per direction at most");
   cmd->add_option("--mover", o->mover, "how the body walks the plan: " + enum_choices<planners::Mover>())
@@ -134,7 +168,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--drop-stop-step-exploration", o->drop_stop_step_exploration,
                 "leave the exploration of the stopping step out of the walk (the released code)");
   cmd->add_option("--stats", o->stats, "write the exploration statistics (JSON)");
-  cmd->callback([o] { run_follower(*o); });
+  cmd->callback([o] { run_checkpoint(*o); });
 }
 
 }  // namespace avln::cli

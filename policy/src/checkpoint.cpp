@@ -1,6 +1,7 @@
 #include "checkpoint.hpp"
 
 #include <avln/graph/io.hpp>
+#include <avln/policy/checkpoint_kind.hpp>
 #include <avln/policy/error.hpp>
 #include <sstream>
 
@@ -60,7 +61,7 @@ CheckpointReader::CheckpointReader(const std::filesystem::path& file, const std:
   const auto a = [](const std::string& word) {
     return std::string(word.find_first_of("aeiou") == 0 ? "an " : "a ") + word;
   };
-  if (stored != kind)
+  if (!kind.empty() && stored != kind)
     throw Error(file_, "avln/kind", a(stored) + " checkpoint, expected " + a(kind) + " checkpoint");
   observations_ = ObservationSpec::from_json(string("avln/observations"), file_);
 }
@@ -106,3 +107,11 @@ void CheckpointReader::archive(const std::string& key, torch::serialize::InputAr
 }
 
 }  // namespace avln::policy::detail
+
+namespace avln::policy {
+
+std::string checkpoint_kind(const std::filesystem::path& file) {
+  return detail::CheckpointReader(file, "").string("avln/kind");
+}
+
+}  // namespace avln::policy

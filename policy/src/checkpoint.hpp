@@ -46,7 +46,8 @@ class CheckpointWriter {
 
 class CheckpointReader {
  public:
-  // Throws policy::Error(file, ...) for an unreadable file, another format or another kind.
+  // Throws policy::Error(file, ...) for an unreadable file, another format or another kind (an empty
+  // `kind` accepts every kind).
   CheckpointReader(const std::filesystem::path& file, const std::string& kind);
   const std::string& file() const noexcept { return file_; }
   const ObservationSpec& observations() const noexcept { return observations_; }
