@@ -1,9 +1,13 @@
 // `avln train follower`: trains the EnvDrop follower on R2R-format files over object-annotation
 // observations, validating with the official evaluator; a run folder holds the checkpoints and log.
+// `avln train active`: trains the active agent (docs/agent.md 3, 5) from a follower checkpoint over a
+// curriculum of exploration lengths, one run folder per stage.
 #include <avln/detail/json.hpp>
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/graph/data/dataset.hpp>
 #include <avln/graph/data/tokenizer.hpp>
+#include <avln/policy/active_trainer.hpp>
+#include <avln/policy/error.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/observation_spec.hpp>
 #include <avln/policy/runtime.hpp>
@@ -24,21 +28,134 @@ static_assert(avln::cli::TrainCliOptions{}.lr == avln::policy::kDefaultLearningR
 namespace avln::cli {
 namespace {
 
+void json_list(detail::JsonWriter& w, const std::vector<std::string>& v) {
+  w.raw("[");
+  for (std::size_t i = 0; i < v.size(); ++i) (i ? w.raw(", ") : w).str(v[i]);
+  w.raw("]");
+}
+
 std::string identity(const TrainCliOptions& o, const policy::FollowerConfig& c,
                      const policy::TrainOptions& t) {
   detail::JsonWriter w;
-  auto list = [&w](const std::vector<std::string>& v) {
-    w.raw("[");
-    for (std::size_t i = 0; i < v.size(); ++i) (i ? w.raw(", ") : w).str(v[i]);
-    w.raw("]");
-  };
   w.raw("{").key("data").str(o.data).raw(", ").key("train");
-  list(o.train);
+  json_list(w, o.train);
   w.raw(", ").key("val");
-  list(o.val);
+  json_list(w, o.val);
   w.raw(", ").key("variant").str(o.variant).raw(", ").key("follower").raw(c.to_json()).raw(", ");
   w.key("options").raw(t.to_json()).raw(", ").key("vocabulary_size").num(c.vocabulary.size()).raw("}\n");
   return w.take();
+}
+
+// The scans, training episodes and validation sets (with their evaluators) of a training command.
+// Built in place (the evaluators and the validator refer to its members).
+struct TrainingData {
+  std::vector<graph::Dataset> train_sets, val_sets;
+  std::vector<std::string> scan_names;
+  std::vector<std::string> train_scans;  // the scans of the training files, in first-seen order
+  graph::ScanSet scans;
+  std::vector<graph::Episode> train_episodes;
+  std::vector<policy::ValidationSet> validation;
+  std::vector<std::unique_ptr<evaluation::Evaluator>> evaluators;
+
+  TrainingData(const std::filesystem::path& data, const std::vector<std::string>& train,
+               const std::vector<std::string>& val, const std::string& variant)
+      : TrainingData(train, val) {
+    scans = graph::ScanSet::load(data / "connectivity", scan_names);
+    for (const auto& d : train_sets) {
+      d.validate(scans);
+      train_episodes.insert(train_episodes.end(), d.episodes().begin(), d.episodes().end());
+    }
+    for (std::size_t i = 0; i < val_sets.size(); ++i) {
+      val_sets[i].validate(scans);
+      validation.push_back({std::filesystem::path(val[i]).stem().string(), val_sets[i].episodes()});
+      evaluators.push_back(std::make_unique<evaluation::Evaluator>(
+          scans, val_sets[i].episodes(),
+          evaluation::Options{.variant = evaluation::resolve_variant(variant, val_sets[i], val[i])}));
+    }
+  }
+  TrainingData(const TrainingData&) = delete;
+  TrainingData& operator=(const TrainingData&) = delete;
+
+  // Throws policy::Error naming the validation file for episodes without observations.
+  void check_validation(const planners::ObservationSource& observations,
+                        const std::vector<std::string>& val) const {
+    for (std::size_t i = 0; i < validation.size(); ++i)
+      policy::check_observations(scans, observations, validation[i].episodes, val[i]);
+  }
+
+  policy::Validator validator() const {
+    return [this](const policy::ValidationSet& set, const std::vector<graph::EpisodeResult>& results) {
+      for (std::size_t i = 0; i < validation.size(); ++i)
+        if (&validation[i] == &set) {
+          const auto s = evaluators[i]->evaluate(results, set.name).summary;
+          return policy::ValidationScore{s.success_rate, s.spl};
+        }
+      return policy::ValidationScore{};
+    };
+  }
+
+ private:
+  // Reads the files and names their scans.
+  TrainingData(const std::vector<std::string>& train, const std::vector<std::string>& val) {
+    std::set<std::string> seen;
+    auto add_scans = [&](const graph::Dataset& d, std::vector<std::string>* also) {
+      for (const auto& s : d.scans()) {
+        if (seen.insert(s).second) scan_names.push_back(s);
+        if (also && std::find(also->begin(), also->end(), s) == also->end()) also->push_back(s);
+      }
+    };
+    for (const auto& f : train) add_scans(train_sets.emplace_back(graph::Dataset::load(f)), &train_scans);
+    for (const auto& f : val) add_scans(val_sets.emplace_back(graph::Dataset::load(f)), nullptr);
+  }
+};
+
+struct ActiveCliOptions {
+  std::string follower, data;
+  std::vector<std::string> train, val;
+  std::string out;
+  std::string curriculum = "1,2,3,4";
+  long long iters = 2000;  // per stage
+  int batch = 16;
+  std::uint64_t seed = 1;
+  bool resume = false, overwrite = false;
+  std::string feedback = "mix";
+  double ml_weight = 0.2;
+  std::string reward = "paper";
+  double lr = policy::kDefaultLearningRate;
+  long long val_every = 200;
+  int threads = 1;
+  int knowledge = -1;  // -1: the follower's hidden size
+  std::string exploration_imitation = "teacher-path";
+  double step_reward = -0.1;
+  std::size_t object_min_count = 5;
+  int max_steps = 35;
+  std::string variant = "auto";
+};
+
+// "1,2,3,4" as lengths; throws avln::Error naming --curriculum for an entry that is not an integer.
+std::vector<int> parse_curriculum(const std::string& text) {
+  std::vector<int> out;
+  for (std::size_t b = 0; b <= text.size();) {
+    const std::size_t e = std::min(text.find(',', b), text.size());
+    const std::string item = text.substr(b, e - b);
+    std::size_t used = 0;
+    int value = 0;
+    try {
+      value = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = std::string::npos;
+    }
+    if (item.empty() || used != item.size())
+      throw avln::Error("", "--curriculum", "'" + text + "': entry '" + item + "' is not an integer");
+    out.push_back(value);
+    b = e + 1;
+  }
+  try {
+    policy::check_curriculum(out);
+  } catch (const policy::Error& e) {
+    throw avln::Error("", "--curriculum", e.what());
+  }
+  return out;
 }
 
 }  // namespace
@@ -46,29 +163,14 @@ std::string identity(const TrainCliOptions& o, const policy::FollowerConfig& c,
 void train_follower(const TrainCliOptions& o) {
   policy::configure_process_runtime(o.threads);
   const std::filesystem::path data = o.data;
-  std::vector<graph::Dataset> train_sets, val_sets;
-  std::vector<std::string> names, train_scans;
-  std::set<std::string> seen;
-  auto add_scans = [&](const graph::Dataset& d, std::vector<std::string>* also) {
-    for (const auto& s : d.scans()) {
-      if (seen.insert(s).second) names.push_back(s);
-      if (also && std::find(also->begin(), also->end(), s) == also->end()) also->push_back(s);
-    }
-  };
-  for (const auto& f : o.train) add_scans(train_sets.emplace_back(graph::Dataset::load(f)), &train_scans);
-  for (const auto& f : o.val) add_scans(val_sets.emplace_back(graph::Dataset::load(f)), nullptr);
-  const auto scans = graph::ScanSet::load(data / "connectivity", names);
-  std::vector<graph::Episode> train_episodes;
+  TrainingData d(data, o.train, o.val, o.variant);
   std::vector<const graph::Dataset*> vocab_sources;
-  for (const auto& d : train_sets) {
-    d.validate(scans);
-    vocab_sources.push_back(&d);
-    train_episodes.insert(train_episodes.end(), d.episodes().begin(), d.episodes().end());
-  }
+  for (const auto& set : d.train_sets) vocab_sources.push_back(&set);
   auto vocabulary =
       std::make_shared<const graph::Vocabulary>(graph::Vocabulary::build(vocab_sources, o.min_count));
-  const auto spec = policy::ObservationSpec::from_data(data / "BBox", scans, train_scans, o.object_min_count);
-  const auto observations = policy::build_observations(spec, data / "BBox", scans);
+  const auto spec =
+      policy::ObservationSpec::from_data(data / "BBox", d.scans, d.train_scans, o.object_min_count);
+  const auto observations = policy::build_observations(spec, data / "BBox", d.scans);
 
   policy::FollowerConfig config;
   config.vocabulary = vocabulary->tokens();
@@ -87,33 +189,15 @@ void train_follower(const TrainCliOptions& o) {
 
   policy::Follower follower(config, policy::vocabulary_encoder(vocabulary, config.max_instruction_length),
                             o.seed);
-  const std::size_t train_count = train_episodes.size();
-  policy::FollowerTrainer trainer(follower, scans, *observations.features, std::move(train_episodes), t);
-  std::vector<policy::ValidationSet> validation;
-  std::vector<std::unique_ptr<evaluation::Evaluator>> evaluators;
-  for (std::size_t i = 0; i < val_sets.size(); ++i) {
-    val_sets[i].validate(scans);
-    policy::check_observations(scans, *observations.features, val_sets[i].episodes(), o.val[i]);
-    validation.push_back({std::filesystem::path(o.val[i]).stem().string(), val_sets[i].episodes()});
-    evaluators.push_back(std::make_unique<evaluation::Evaluator>(
-        scans, val_sets[i].episodes(),
-        evaluation::Options{.variant = evaluation::resolve_variant(o.variant, val_sets[i], o.val[i])}));
-  }
-  const auto validator = [&](const policy::ValidationSet& set,
-                             const std::vector<graph::EpisodeResult>& results) {
-    for (std::size_t i = 0; i < validation.size(); ++i)
-      if (&validation[i] == &set) {
-        const auto s = evaluators[i]->evaluate(results, set.name).summary;
-        return policy::ValidationScore{s.success_rate, s.spl};
-      }
-    return policy::ValidationScore{};
-  };
+  const std::size_t train_count = d.train_episodes.size();
+  policy::FollowerTrainer trainer(follower, d.scans, *observations.features, d.train_episodes, t);
+  d.check_validation(*observations.features, o.val);
   std::printf(
       "follower: %zu parameters, vocabulary %zu, features %d (%zu object words + 128 angle), %zu training "
       "episodes, %d thread(s)\n",
       follower.parameter_count(), vocabulary->size(), config.feature_size, observations.objects->dim(),
       train_count, o.threads);
-  const auto summary = policy::run_training(trainer, validation, validator,
+  const auto summary = policy::run_training(trainer, d.validation, d.validator(),
                                             {.dir = o.out,
                                              .iterations = o.iters,
                                              .validate_every = o.val_every,
@@ -122,10 +206,123 @@ void train_follower(const TrainCliOptions& o) {
                                              .identity = identity(o, config, t)},
                                             std::cout);
   std::printf("done: %lld iterations in %.1f s; best %s SR %.3f at iteration %lld (%s)\n", summary.iterations,
-              summary.seconds, validation.empty() ? "-" : validation[0].name.c_str(),
+              summary.seconds, d.validation.empty() ? "-" : d.validation[0].name.c_str(),
               summary.best_success_rate, summary.best_iteration,
               (std::filesystem::path(o.out) / "best.pt").string().c_str());
 }
+
+namespace {
+
+void train_active(const ActiveCliOptions& o) {
+  const auto lengths = parse_curriculum(o.curriculum);
+  policy::configure_process_runtime(o.threads);
+  const std::filesystem::path data = o.data;
+  // Load once to read the config, then with the encoder of the stored vocabulary.
+  const auto config = policy::Follower::load(o.follower, {}).config();
+  const auto vocabulary = policy::follower_vocabulary(config, o.follower);
+  const auto encode =
+      policy::vocabulary_encoder(vocabulary, static_cast<std::size_t>(config.max_instruction_length));
+  TrainingData d(data, o.train, o.val, o.variant);
+  const auto from_data =
+      policy::ObservationSpec::from_data(data / "BBox", d.scans, d.train_scans, o.object_min_count);
+  if (from_data.vocabulary != config.observations.vocabulary)
+    throw policy::Error(
+        o.follower, "observations",
+        "the follower was trained on " + std::to_string(config.observations.vocabulary.size()) +
+            " object words, --data and --train give " + std::to_string(from_data.vocabulary.size()) +
+            " with --object-min-count " + std::to_string(o.object_min_count) + " (other observations)");
+  const auto observations = policy::build_observations(config.observations, data / "BBox", d.scans);
+  policy::ExplorerConfig explorer;
+  explorer.knowledge = o.knowledge > 0 ? o.knowledge : config.hidden;
+  auto agent = policy::ActiveAgent::from_follower(o.follower, encode, explorer, o.seed);
+
+  policy::ActiveTrainOptions t;
+  t.navigation.batch = o.batch;
+  t.navigation.seed = o.seed;
+  t.navigation.feedback = parse_enum<policy::Feedback>(o.feedback).value();  // checked by the option
+  t.navigation.ml_weight = o.ml_weight;
+  t.navigation.reward = parse_enum<policy::RewardKind>(o.reward).value();
+  t.navigation.learning_rate = o.lr;
+  t.navigation.max_steps = o.max_steps;
+  t.exploration_imitation = parse_enum<policy::ExplorationImitation>(o.exploration_imitation).value();
+  t.exploration_step_reward = o.step_reward;
+  t.max_exploration_steps = lengths.back();
+  d.check_validation(*observations.features, o.val);
+
+  detail::JsonWriter id;
+  id.raw("{").key("follower_checkpoint").str(o.follower).raw(", ").key("data").str(o.data).raw(", ");
+  id.key("train");
+  json_list(id, o.train);
+  id.raw(", ").key("val");
+  json_list(id, o.val);
+  id.raw(", ").key("variant").str(o.variant).raw(", ").key("follower").raw(config.to_json()).raw(", ");
+  id.key("explorer").raw(explorer.to_json()).raw(", ").key("options").raw(t.to_json()).raw("}");
+  std::printf(
+      "active agent: %zu parameters (follower %s, explorer knowledge %d), features %d, %zu training "
+      "episodes, "
+      "curriculum %s, %lld iterations per stage, %d thread(s)\n",
+      agent.parameter_count(), o.follower.c_str(), explorer.knowledge, config.feature_size,
+      d.train_episodes.size(), o.curriculum.c_str(), o.iters, o.threads);
+  const auto summaries = policy::run_curriculum(agent, encode, d.scans, *observations.features,
+                                                d.train_episodes, t, lengths, d.validation, d.validator(),
+                                                {.dir = o.out,
+                                                 .iterations = o.iters,
+                                                 .validate_every = o.val_every,
+                                                 .resume = o.resume,
+                                                 .overwrite = o.overwrite,
+                                                 .identity = id.take()},
+                                                std::cout);
+  for (std::size_t i = 0; i < summaries.size(); ++i)
+    std::printf("done: stage S=%d, %lld iterations in %.1f s; best %s SR %.3f at iteration %lld\n",
+                lengths[i], summaries[i].iterations, summaries[i].seconds,
+                d.validation.empty() ? "-" : d.validation[0].name.c_str(), summaries[i].best_success_rate,
+                summaries[i].best_iteration);
+}
+
+void add_active_command(CLI::App& train) {
+  auto o = std::make_shared<ActiveCliOptions>();
+  auto* a = train.add_subcommand("active",
+                                 "the active agent from a trained follower, over an exploration curriculum");
+  a->add_option("--follower", o->follower, "follower checkpoint (its best.pt)")->required();
+  a->add_option("--data", o->data, "folder with connectivity/ and BBox/")->required();
+  a->add_option("--train", o->train, "R2R-format training files")->required();
+  a->add_option("--val", o->val,
+                "R2R-format validation files (the first picks each stage's best checkpoint)");
+  a->add_option("--out", o->out, "run folder (one steps-<S> folder per stage)")->required();
+  a->add_option("--curriculum", o->curriculum,
+                "increasing maximum exploration lengths, one stage each, each warm-started from the previous "
+                "stage's best (default 1,2,3,4)");
+  a->add_option("--iters", o->iters, "iterations per stage")->check(CLI::PositiveNumber);
+  a->add_option("--batch", o->batch, "episodes per iteration")->check(CLI::PositiveNumber);
+  a->add_option("--seed", o->seed, "seed of the explorer's parameters, data order, dropout and sampling");
+  a->add_flag("--resume", o->resume, "continue the run in --out");
+  a->add_flag("--overwrite", o->overwrite, "replace a run in --out");
+  a->add_option("--feedback", o->feedback, "teacher | sample | mix")
+      ->check(CLI::IsMember({"teacher", "sample", "mix"}));
+  a->add_option("--ml-weight", o->ml_weight, "imitation weight in mix");
+  a->add_option("--reward", o->reward, "paper | envdrop (navigation reward)")
+      ->check(CLI::IsMember({"paper", "envdrop"}));
+  a->add_option("--lr", o->lr, "Adam learning rate (default 1e-3, policy::kDefaultLearningRate)");
+  a->add_option("--val-every", o->val_every, "iterations between validations")->check(CLI::PositiveNumber);
+  a->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
+  a->add_option("--knowledge", o->knowledge,
+                "size of the explorer's knowledge state (default: the follower's hidden size)")
+      ->check(CLI::PositiveNumber);
+  a->add_option("--exploration-imitation", o->exploration_imitation,
+                "teacher-path (the paper) | every-step (the released code)")
+      ->check(CLI::IsMember({"teacher-path", "every-step"}));
+  a->add_option("--step-reward", o->step_reward, "exploration reward per step, beta (default -0.1)");
+  a->add_option("--object-min-count", o->object_min_count,
+                "object vocabulary cut-off the follower was trained with (checked against the data)");
+  a->add_option("--max-steps", o->max_steps, "moves per episode");
+  a->add_option(
+       "--variant", o->variant,
+       "validation id rules: auto (mp when every path has 3 instructions, else envdrop) | mp | envdrop")
+      ->check(CLI::IsMember({"auto", "mp", "envdrop"}));
+  a->callback([o] { train_active(*o); });
+}
+
+}  // namespace
 
 void add_train_command(CLI::App& app) {
   auto* cmd = add_learned_subcommand(app, "train");
@@ -158,6 +355,7 @@ void add_train_command(CLI::App& app) {
        "validation id rules: auto (mp when every path has 3 instructions, else envdrop) | mp | envdrop")
       ->check(CLI::IsMember({"auto", "mp", "envdrop"}));
   f->callback([o] { train_follower(*o); });
+  add_active_command(*cmd);
 }
 
 }  // namespace avln::cli

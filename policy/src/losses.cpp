@@ -10,18 +10,19 @@ void RolloutTargets::on_step(int, std::span<const planners::StepObservation> obs
   for (std::size_t j = 0; j < observations.size(); ++j) {
     data.actions.push_back(actions[j]);
     data.teachers.push_back(observations[j].teacher_action);
-    data.rewards.push_back(reward(observations[j], actions[j]));
+    data.rewards.push_back(navigation_reward(scans_, options_, observations[j], actions[j]));
   }
   steps.push_back(std::move(data));
 }
 
-double RolloutTargets::reward(const planners::StepObservation& obs, int action) const {
-  const bool paper = options_.reward == RewardKind::paper;
+double navigation_reward(const graph::ScanSet& scans, const TrainOptions& options,
+                         const planners::StepObservation& obs, int action) {
+  const bool paper = options.reward == RewardKind::paper;
   if (action == obs.stop_action()) {
     const double bonus = paper ? 3.0 : 2.0;
-    return obs.distance_to_goal < options_.success_distance ? bonus : -bonus;
+    return obs.distance_to_goal < options.success_distance ? bonus : -bonus;
   }
-  const auto& paths = scans_.paths(obs.scan->name());
+  const auto& paths = scans.paths(obs.scan->name());
   const double after =
       paths.distance((*obs.candidates)[action].viewpoint, obs.scan->index(obs.episode->goal()));
   const double change = obs.distance_to_goal - after;

@@ -21,6 +21,10 @@ struct StepTargets {
   std::vector<double> rewards;
 };
 
+// The navigation reward of `action` at the observation, by options.reward (see trainer.hpp).
+double navigation_reward(const graph::ScanSet& scans, const TrainOptions& options,
+                         const planners::StepObservation& obs, int action);
+
 // Navigator visitor collecting StepTargets; rewards by options.reward (see trainer.hpp).
 class RolloutTargets final : public planners::NavigatorVisitor {
  public:
@@ -32,7 +36,6 @@ class RolloutTargets final : public planners::NavigatorVisitor {
                std::span<const planners::Logits> logits, std::span<const int> actions) override;
 
  private:
-  double reward(const planners::StepObservation& obs, int action) const;
   const graph::ScanSet& scans_;
   const TrainOptions& options_;
 };

@@ -4,11 +4,13 @@
 #include <avln/planners/navigator.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/trainer.hpp>
+#include <avln/policy/training_run.hpp>
 #include <sstream>
 
 #include "checkpoint.hpp"
 #include "follower_internal.hpp"
 #include "losses.hpp"
+#include "training_progress.hpp"
 
 namespace avln::policy {
 
@@ -75,27 +77,19 @@ struct FollowerTrainer::State {
   std::vector<graph::Episode> train;
   TrainOptions options;
   std::unique_ptr<torch::optim::Adam> adam;
-  std::mt19937_64 data_rng;
-  std::vector<std::int64_t> order;  // shuffled episode indices of the current pass
-  std::size_t position = 0;
-  long long iteration = 0;
-  torch::Tensor dropout_rng;  // the trainer's generator stream (GeneratorStreamScope)
+  detail::TrainingProgress progress;
   detail::StepRecorder recorder;
 
-  std::vector<graph::Episode> next_batch() {
-    std::vector<graph::Episode> batch;
-    while (batch.size() < static_cast<std::size_t>(options.batch)) {
-      if (position == order.size()) {  // new pass: Fisher-Yates with our own bounded draw
-        order.resize(train.size());
-        for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int64_t>(i);
-        for (std::size_t i = order.size(); i > 1; --i)
-          std::swap(order[i - 1], order[graph::uniform_below(data_rng, i)]);
-        position = 0;
-      }
-      batch.push_back(train[static_cast<std::size_t>(order[position++])]);
-    }
-    return batch;
-  }
+  State(Follower& f, const graph::ScanSet& sc, const planners::ObservationSource& o,
+        std::vector<graph::Episode> t, TrainOptions opt)
+      : follower(&f),
+        scans(&sc),
+        observations(&o),
+        train(std::move(t)),
+        options(opt),
+        adam(std::make_unique<torch::optim::Adam>(detail::FollowerAccess::net(f)->parameters(),
+                                                  torch::optim::AdamOptions(opt.learning_rate))),
+        progress(opt.seed) {}
 
   // One rollout; the follower's tensors land in `recorder` (attached by the caller's scope).
   std::vector<detail::StepTargets> rollout(std::span<const graph::Episode> batch, planners::Choice choice,
@@ -110,8 +104,7 @@ struct FollowerTrainer::State {
 
 FollowerTrainer::FollowerTrainer(Follower& follower, const graph::ScanSet& scans,
                                  const planners::ObservationSource& observations,
-                                 std::vector<graph::Episode> train, TrainOptions options)
-    : state_(std::make_unique<State>()) {
+                                 std::vector<graph::Episode> train, TrainOptions options) {
   if (train.empty()) throw Error("", "training set", "has no episodes");
   for (const auto& e : train)
     if (!e.has_goal())
@@ -122,20 +115,11 @@ FollowerTrainer::FollowerTrainer(Follower& follower, const graph::ScanSet& scans
     throw Error("", "observations",
                 "feature size " + std::to_string(observations.feature_size()) +
                     " differs from the follower's " + std::to_string(follower.config().feature_size));
-  auto& s = *state_;
-  s.follower = &follower;
-  s.scans = &scans;
-  s.observations = &observations;
-  s.train = std::move(train);
-  s.options = options;
-  s.data_rng.seed(options.seed);
-  s.dropout_rng = detail::seeded_generator_state(options.seed);
-  s.adam = std::make_unique<torch::optim::Adam>(detail::FollowerAccess::net(follower)->parameters(),
-                                                torch::optim::AdamOptions(options.learning_rate));
+  state_ = std::make_unique<State>(follower, scans, observations, std::move(train), options);
 }
 
 FollowerTrainer::~FollowerTrainer() = default;
-long long FollowerTrainer::iteration() const noexcept { return state_->iteration; }
+long long FollowerTrainer::iteration() const noexcept { return state_->progress.iteration; }
 const TrainOptions& FollowerTrainer::options() const noexcept { return state_->options; }
 Follower& FollowerTrainer::follower() noexcept { return *state_->follower; }
 const graph::ScanSet& FollowerTrainer::scans() const noexcept { return *state_->scans; }
@@ -146,13 +130,10 @@ const planners::ObservationSource& FollowerTrainer::observations() const noexcep
 IterationLosses FollowerTrainer::step() {
   auto& s = *state_;
   auto& net = detail::FollowerAccess::net(*s.follower);
-  const auto order = s.order;
-  const auto position = s.position;
-  const auto data_rng = s.data_rng;
-  const auto dropout_rng = s.dropout_rng;
+  const auto saved = s.progress;
   try {
-    const auto batch = s.next_batch();
-    const detail::GeneratorStreamScope stream(s.dropout_rng);
+    const auto batch = s.progress.next_batch(s.train, s.options.batch);
+    const detail::GeneratorStreamScope stream(s.progress.dropout_rng);
     IterationLosses out;
     torch::Tensor loss = torch::zeros({});
     if (s.options.feedback != Feedback::sample) {
@@ -164,9 +145,8 @@ IterationLosses FollowerTrainer::step() {
     }
     if (s.options.feedback != Feedback::teacher) {
       const detail::RecordingScope recording(*s.follower, s.recorder, true);
-      const std::uint64_t seed =
-          s.options.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(s.iteration);
-      const auto steps = s.rollout(batch, planners::Choice::sample, seed);
+      const auto steps = s.rollout(batch, planners::Choice::sample,
+                                   detail::sampling_seed(s.options.seed, s.progress.iteration));
       const auto rl = detail::a2c_loss(
           s.recorder.steps, steps, batch.size(), [&net](const torch::Tensor& h) { return net->value(h); },
           s.options.gamma, s.options.entropy_weight);
@@ -180,13 +160,10 @@ IterationLosses FollowerTrainer::step() {
       torch::nn::utils::clip_grad_norm_(module->parameters(), s.options.gradient_clip);
     s.adam->step();
     out.total = loss.item<double>();
-    ++s.iteration;
+    ++s.progress.iteration;
     return out;
   } catch (...) {
-    s.order = order;
-    s.position = position;
-    s.data_rng = data_rng;
-    s.dropout_rng = dropout_rng;
+    s.progress = saved;
     throw;
   }
 }
@@ -211,13 +188,7 @@ void FollowerTrainer::save_checkpoint(const std::filesystem::path& file) const {
   s.adam->save(optimizer);
   w.archive("trainer/optimizer", optimizer);
   w.string("trainer/options", s.options.to_json());
-  w.integer("trainer/iteration", s.iteration);
-  std::ostringstream rng;
-  rng << s.data_rng;
-  w.string("trainer/data_rng", rng.str());
-  w.tensor("trainer/order", torch::tensor(s.order, torch::kLong));
-  w.integer("trainer/position", static_cast<std::int64_t>(s.position));
-  w.tensor("trainer/dropout_rng", s.dropout_rng);
+  s.progress.write(w);
   w.save(file);
 }
 
@@ -225,8 +196,89 @@ void FollowerTrainer::load_checkpoint(const std::filesystem::path& file) {
   auto& s = *state_;
   detail::CheckpointReader r(file, "follower");
   const std::string& path = r.file();
-  const auto stored = detail::read_follower_config(r);
-  const auto& mine = s.follower->config();
+  detail::check_same_follower(path, detail::read_follower_config(r), s.follower->config());
+  const auto options = TrainOptions::from_json(r.string("trainer/options"), path);
+  if (!(options == s.options))
+    throw Error(path, "training options",
+                "the checkpoint was trained with " + options.to_json() + ", not " + s.options.to_json());
+  // Read everything before changing anything: a bad file leaves the trainer as it was.
+  auto progress = detail::TrainingProgress::read(r, s.train.size());
+  torch::serialize::InputArchive optimizer;
+  r.archive("trainer/optimizer", optimizer);
+  r.modules({{"follower", detail::FollowerAccess::net(*s.follower).ptr()}});
+  try {
+    s.adam->load(optimizer);
+  } catch (const c10::Error& e) {
+    throw Error(path, "trainer/optimizer", std::string("unreadable: ") + e.what_without_backtrace());
+  }
+  s.progress = std::move(progress);
+}
+
+void FollowerTrainer::save_model(const std::filesystem::path& file) const { state_->follower->save(file); }
+
+std::vector<graph::EpisodeResult> FollowerTrainer::validate(std::span<const graph::Episode> episodes,
+                                                            std::size_t batch) {
+  auto& s = *state_;
+  return run_follower(*s.follower, *s.scans, *s.observations, episodes, batch, s.options.max_steps);
+}
+
+namespace detail {
+
+TrainingProgress::TrainingProgress(std::uint64_t seed)
+    : data_rng(seed), dropout_rng(seeded_generator_state(seed)) {}
+
+std::vector<graph::Episode> TrainingProgress::next_batch(const std::vector<graph::Episode>& train, int size) {
+  std::vector<graph::Episode> batch;
+  while (batch.size() < static_cast<std::size_t>(size)) {
+    if (position == order.size()) {
+      order.resize(train.size());
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int64_t>(i);
+      for (std::size_t i = order.size(); i > 1; --i)
+        std::swap(order[i - 1], order[graph::uniform_below(data_rng, i)]);
+      position = 0;
+    }
+    batch.push_back(train[static_cast<std::size_t>(order[position++])]);
+  }
+  return batch;
+}
+
+void TrainingProgress::write(CheckpointWriter& w) const {
+  w.integer("trainer/iteration", iteration);
+  std::ostringstream rng;
+  rng << data_rng;
+  w.string("trainer/data_rng", rng.str());
+  w.tensor("trainer/order", torch::tensor(order, torch::kLong));
+  w.integer("trainer/position", static_cast<std::int64_t>(position));
+  w.tensor("trainer/dropout_rng", dropout_rng);
+}
+
+TrainingProgress TrainingProgress::read(CheckpointReader& r, std::size_t train_size) {
+  const std::string& path = r.file();
+  TrainingProgress p(0);
+  p.iteration = r.integer("trainer/iteration");
+  const auto position = r.integer("trainer/position");
+  const auto order = r.tensor("trainer/order");
+  p.dropout_rng = r.tensor("trainer/dropout_rng");
+  std::istringstream rng_text(r.string("trainer/data_rng"));
+  if (!(rng_text >> p.data_rng)) throw Error(path, "trainer/data_rng", "unreadable generator state");
+  if (order.scalar_type() != torch::kLong || order.dim() != 1)
+    throw Error(path, "trainer/order", "not a list of episode indices");
+  p.order.assign(order.data_ptr<std::int64_t>(), order.data_ptr<std::int64_t>() + order.numel());
+  if (position < 0 || static_cast<std::size_t>(position) > p.order.size())
+    throw Error(path, "trainer/position", "beyond the stored data order");
+  p.position = static_cast<std::size_t>(position);
+  for (auto i : p.order)
+    if (i < 0 || static_cast<std::size_t>(i) >= train_size)
+      throw Error(path, "trainer/order", "refers to episodes this training set does not have");
+  try {
+    at::detail::createCPUGenerator().set_state(p.dropout_rng);
+  } catch (const c10::Error&) {
+    throw Error(path, "trainer/dropout_rng", "not a generator state");
+  }
+  return p;
+}
+
+void check_same_follower(const std::string& path, const FollowerConfig& stored, const FollowerConfig& mine) {
   if (stored.vocabulary != mine.vocabulary)
     throw Error(path, "vocabulary",
                 "the checkpoint's vocabulary (" + std::to_string(stored.vocabulary.size()) +
@@ -239,45 +291,12 @@ void FollowerTrainer::load_checkpoint(const std::filesystem::path& file) {
   if (!(stored.observations == mine.observations))
     throw Error(path, "observations",
                 "the checkpoint was trained on other observations: " + stored.observations.to_json());
-  const auto options = TrainOptions::from_json(r.string("trainer/options"), path);
-  if (!(options == s.options))
-    throw Error(path, "training options",
-                "the checkpoint was trained with " + options.to_json() + ", not " + s.options.to_json());
-  // Read everything before changing anything: a bad file leaves the trainer as it was.
-  const auto iteration = r.integer("trainer/iteration");
-  const auto position = r.integer("trainer/position");
-  const auto order = r.tensor("trainer/order");
-  const auto dropout_rng = r.tensor("trainer/dropout_rng");
-  std::mt19937_64 data_rng;
-  std::istringstream rng_text(r.string("trainer/data_rng"));
-  if (!(rng_text >> data_rng)) throw Error(path, "trainer/data_rng", "unreadable generator state");
-  if (order.scalar_type() != torch::kLong || order.dim() != 1)
-    throw Error(path, "trainer/order", "not a list of episode indices");
-  std::vector<std::int64_t> indices(order.data_ptr<std::int64_t>(),
-                                    order.data_ptr<std::int64_t>() + order.numel());
-  if (position < 0 || static_cast<std::size_t>(position) > indices.size())
-    throw Error(path, "trainer/position", "beyond the stored data order");
-  for (auto i : indices)
-    if (i < 0 || static_cast<std::size_t>(i) >= s.train.size())
-      throw Error(path, "trainer/order", "refers to episodes this training set does not have");
-  try {
-    at::detail::createCPUGenerator().set_state(dropout_rng);
-  } catch (const c10::Error&) {
-    throw Error(path, "trainer/dropout_rng", "not a generator state");
-  }
-  torch::serialize::InputArchive optimizer;
-  r.archive("trainer/optimizer", optimizer);
-  r.modules({{"follower", detail::FollowerAccess::net(*s.follower).ptr()}});
-  try {
-    s.adam->load(optimizer);
-  } catch (const c10::Error& e) {
-    throw Error(path, "trainer/optimizer", std::string("unreadable: ") + e.what_without_backtrace());
-  }
-  s.iteration = iteration;
-  s.position = static_cast<std::size_t>(position);
-  s.order = std::move(indices);
-  s.data_rng = data_rng;
-  s.dropout_rng = dropout_rng;
 }
+
+std::uint64_t sampling_seed(std::uint64_t seed, long long iteration) {
+  return seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(iteration);
+}
+
+}  // namespace detail
 
 }  // namespace avln::policy

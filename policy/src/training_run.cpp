@@ -92,7 +92,7 @@ std::vector<graph::EpisodeResult> run_follower(Follower& follower, const graph::
   return nav.run_all(episodes, batch);
 }
 
-RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSet>& validation,
+RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& validation,
                         const Validator& validator, const RunOptions& o, std::ostream& progress) {
   prepare_dir(o);
   const auto checkpoint = o.dir / "checkpoint.pt";
@@ -128,6 +128,8 @@ RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSe
     sum.imitation += losses.imitation;
     sum.a2c += losses.a2c;
     sum.total += losses.total;
+    sum.exploration_imitation += losses.exploration_imitation;
+    sum.exploration_a2c += losses.exploration_a2c;
     const long long it = trainer.iteration();
     const bool validate = !validation.empty() && (it % o.validate_every == 0 || it == o.iterations);
     if (!validate && it % o.report_every != 0 && it != o.iterations) continue;
@@ -141,16 +143,23 @@ RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSe
         static_cast<double>(o.iterations - it) / std::max(static_cast<double>(it - first) / elapsed, 1e-9);
     avln::detail::JsonWriter line;
     line.raw("{").key("iteration").num(it).raw(", ").key("imitation").num(sum.imitation / n).raw(", ");
-    line.key("a2c").num(sum.a2c / n).raw(", ").key("loss").num(sum.total / n).raw(", ");
+    line.key("a2c").num(sum.a2c / n).raw(", ");
+    if (trainer.explores()) {
+      line.key("exploration_imitation").num(sum.exploration_imitation / n).raw(", ");
+      line.key("exploration_a2c").num(sum.exploration_a2c / n).raw(", ");
+    }
+    line.key("loss").num(sum.total / n).raw(", ");
     line.key("it_per_s").num(rate).raw(", ").key("elapsed_s").num(elapsed);
-    std::string text = fmt::format("iter {}/{}  il {:.4f}  a2c {:.4f}  {:.2f} it/s  left {}", it,
-                                   o.iterations, sum.imitation / n, sum.a2c / n, rate, duration(left));
+    std::string text =
+        fmt::format("iter {}/{}  il {:.4f}  a2c {:.4f}", it, o.iterations, sum.imitation / n, sum.a2c / n);
+    if (trainer.explores())
+      text += fmt::format("  exp il {:.4f}  exp a2c {:.4f}", sum.exploration_imitation / n,
+                          sum.exploration_a2c / n);
+    text += fmt::format("  {:.2f} it/s  left {}", rate, duration(left));
     if (validate) {
       line.raw(", ").key("val").raw("{");
       for (std::size_t v = 0; v < validation.size(); ++v) {
-        const auto results =
-            run_follower(trainer.follower(), trainer.scans(), trainer.observations(), validation[v].episodes,
-                         o.validation_batch, trainer.options().max_steps);
+        const auto results = trainer.validate(validation[v].episodes, o.validation_batch);
         const auto score = validator(validation[v], results);
         if (v) line.raw(", ");
         line.key(validation[v].name).raw("{").key("success_rate").num(score.success_rate).raw(", ");
@@ -159,7 +168,7 @@ RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSe
         if (v == 0 && score.success_rate > summary.best_success_rate) {
           summary.best_success_rate = score.success_rate;
           summary.best_iteration = it;
-          trainer.follower().save(o.dir / "best.pt");
+          trainer.save_model(o.dir / "best.pt");
           avln::detail::JsonWriter best;
           best.raw("{")
               .key("iteration")

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <array>
+#include <avln/graph/data/trajectory.hpp>
 #include <avln/graph/enum_names.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/observation_source.hpp>
@@ -85,6 +86,27 @@ struct IterationLosses {
   double imitation = 0;  // sum over steps of the cross-entropy, per episode (before ml_weight)
   double a2c = 0;        // policy + critic + entropy terms, per step
   double total = 0;      // what was minimised
+  // Exploring agents only (ActiveTrainer): the exploration terms, per episode and per decision.
+  double exploration_imitation = 0;
+  double exploration_a2c = 0;
+};
+
+// What policy::run_training drives: the iterations of one model's training, its checkpoints, and
+// the argmax trajectories that validate it.
+class Trainer {
+ public:
+  virtual ~Trainer() = default;
+  virtual IterationLosses step() = 0;
+  virtual long long iteration() const noexcept = 0;
+  // Whether the losses have exploration terms (logged only then).
+  virtual bool explores() const noexcept { return false; }
+  virtual void save_checkpoint(const std::filesystem::path& file) const = 0;
+  virtual void load_checkpoint(const std::filesystem::path& file) = 0;
+  // The model alone, as its own load() reads it (a run's best.pt).
+  virtual void save_model(const std::filesystem::path& file) const = 0;
+  // The model's argmax trajectories on `episodes` in evaluation mode (its mode restored afterwards).
+  virtual std::vector<graph::EpisodeResult> validate(std::span<const graph::Episode> episodes,
+                                                     std::size_t batch) = 0;
 };
 
 // Throws policy::Error(source, "instr_id <id>", ...) for an episode whose scan or start is unknown or
@@ -92,7 +114,7 @@ struct IterationLosses {
 void check_observations(const graph::ScanSet& scans, const planners::ObservationSource& observations,
                         std::span<const graph::Episode> episodes, const std::string& source);
 
-class FollowerTrainer {
+class FollowerTrainer final : public Trainer {
  public:
   // The referenced objects must outlive the trainer. Throws policy::Error for an empty training set,
   // an episode without a goal, or observations whose size differs from the follower's.
@@ -103,25 +125,28 @@ class FollowerTrainer {
                   std::vector<graph::Episode>, TrainOptions) = delete;
   FollowerTrainer(Follower&, const graph::ScanSet&, const planners::ObservationSource&&,
                   std::vector<graph::Episode>, TrainOptions) = delete;
-  ~FollowerTrainer();
+  ~FollowerTrainer() override;
 
   // One iteration: the rollouts of options.feedback on the next batch, one optimizer step. On an
   // exception (e.g. a bad observation) nothing changes: the follower is back in its previous mode,
   // no records are kept, the data order and iteration are as before.
-  IterationLosses step();
+  IterationLosses step() override;
   // Imitation loss of a batch under teacher forcing, in evaluation mode, without training.
   double imitation_loss(std::span<const graph::Episode> episodes);
-  long long iteration() const noexcept;
+  long long iteration() const noexcept override;
   const TrainOptions& options() const noexcept;
   Follower& follower() noexcept;
   const graph::ScanSet& scans() const noexcept;
   const planners::ObservationSource& observations() const noexcept;
 
   // Everything needed to continue bit-exactly, written atomically (temporary file + rename).
-  void save_checkpoint(const std::filesystem::path& file) const;
+  void save_checkpoint(const std::filesystem::path& file) const override;
   // Restores a checkpoint of this trainer's model and options. Throws policy::Error naming the file
   // for a corrupt file, a model of another size or vocabulary, or other training options.
-  void load_checkpoint(const std::filesystem::path& file);
+  void load_checkpoint(const std::filesystem::path& file) override;
+  void save_model(const std::filesystem::path& file) const override;
+  std::vector<graph::EpisodeResult> validate(std::span<const graph::Episode> episodes,
+                                             std::size_t batch) override;
 
  private:
   struct State;

@@ -1,13 +1,12 @@
-// A training run in a folder: iterations of a FollowerTrainer with progress on a stream, one JSON line
-// per report appended to log.jsonl (whole lines, flushed), validation every N iterations on each
-// validation set, the latest checkpoint (checkpoint.pt, resumable, written after the report line of
-// its iteration) and the best follower by success rate (best.pt); checkpoints and run.json are
-// written atomically. A folder holding a different run is refused unless overwriting. Resuming loads
-// checkpoint.pt and drops the log lines of later iterations (and a cut-short last line), so the log
-// then reads as if the run had not been interrupted.
-// Lifetimes and threads: nothing is kept after a call returns; one run per folder at a time (two
-// processes training into one folder corrupt each other's files).
-// Usage: avln::policy::run_training(trainer, {{"val_seen", episodes}}, validator,
+// A training run in a folder: iterations of a policy::Trainer (the follower's, the active agent's) with
+// progress on a stream, one JSON line per report appended to log.jsonl (whole lines, flushed), validation
+// every N iterations on each validation set, the latest checkpoint (checkpoint.pt, resumable, written after
+// the report line of its iteration) and the best model by success rate (best.pt, Trainer::save_model);
+// checkpoints and run.json are written atomically. A folder holding a different run is refused unless
+// overwriting. Resuming loads checkpoint.pt and drops the log lines of later iterations (and a cut-short last
+// line), so the log then reads as if the run had not been interrupted. Lifetimes and threads: nothing is kept
+// after a call returns; one run per folder at a time (two processes training into one folder corrupt each
+// other's files). Usage: avln::policy::run_training(trainer, {{"val_seen", episodes}}, validator,
 //                                   {.dir = "runs/a", .iterations = 2000, .identity = json}, std::cout);
 #pragma once
 
@@ -57,7 +56,7 @@ struct RunSummary {
 // Throws policy::Error naming the folder when it holds another run (or any run, without resume or
 // overwrite), when resuming without run.json or without checkpoint.pt, or for validate_every,
 // report_every or validation_batch below 1. Best = highest SR on the first validation set.
-RunSummary run_training(FollowerTrainer& trainer, const std::vector<ValidationSet>& validation,
+RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& validation,
                         const Validator& validator, const RunOptions& options, std::ostream& progress);
 
 // The argmax trajectories of the follower on `episodes` (evaluation mode; the follower's mode is

@@ -1,0 +1,150 @@
+// `avln train active` on a small synthetic world: a two-stage curriculum from a trained follower, its
+// stage folders and logs, and the one-line refusals (curriculum, checkpoint kind, observations).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <avln/graph/io.hpp>
+#include <filesystem>
+
+#include "cli_runner.hpp"
+#include "small_world.hpp"
+#include "test_data.hpp"
+
+#ifdef AVLN_TEST_POLICY_COMMANDS
+namespace avln::test {
+namespace {
+
+// A follower trained for two iterations (once per process).
+std::filesystem::path follower() {
+  static const std::filesystem::path file = [] {
+    const auto w = small_world();
+    const auto out = temp_dir("train_active_cli_follower");
+    const auto r = run_cli({"train",
+                            "follower",
+                            "--data",
+                            w.string(),
+                            "--train",
+                            (w / "R2R" / "R2R_train.json").string(),
+                            "--out",
+                            (out / "run").string(),
+                            "--iters",
+                            "2",
+                            "--batch",
+                            "4",
+                            "--hidden",
+                            "16",
+                            "--embedding",
+                            "8",
+                            "--min-count",
+                            "1",
+                            "--object-min-count",
+                            "1",
+                            "--feedback",
+                            "teacher"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out / "run" / "checkpoint.pt";
+  }();
+  return file;
+}
+
+std::vector<std::string> active_args(const std::filesystem::path& out, const std::string& curriculum,
+                                     const std::filesystem::path& from = follower()) {
+  const auto w = small_world();
+  return {"train",
+          "active",
+          "--follower",
+          from.string(),
+          "--data",
+          w.string(),
+          "--train",
+          (w / "R2R" / "R2R_train.json").string(),
+          "--val",
+          (w / "R2R" / "R2R_val_unseen.json").string(),
+          "--out",
+          out.string(),
+          "--curriculum",
+          curriculum,
+          "--iters",
+          "2",
+          "--val-every",
+          "2",
+          "--batch",
+          "4",
+          "--knowledge",
+          "8",
+          "--object-min-count",
+          "1",
+          "--max-steps",
+          "8"};
+}
+
+TEST(TrainActiveCli, RunsACurriculumStageAfterStageFromTheBestCheckpoint) {
+  const auto out = temp_dir("train_active_cli_run") / "run";
+  const auto r = run_cli(active_args(out, "1,2"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("curriculum stage S=2 in " + (out / "steps-2").string() + ", from " +
+                       (out / "steps-1" / "best.pt").string()),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("exp il "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("done: stage S=2, 2 iterations"), std::string::npos) << r.out;
+  for (const char* stage : {"steps-1", "steps-2"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / stage / "best.pt")) << stage;
+    const auto log = graph::read_text_file(out / stage / "log.jsonl");
+    EXPECT_NE(log.find("\"exploration_imitation\": "), std::string::npos) << log;
+    EXPECT_NE(log.find("\"R2R_val_unseen\": {\"success_rate\""), std::string::npos) << log;
+  }
+  // Resuming a finished curriculum trains nothing more.
+  auto again = active_args(out, "1,2");
+  again.push_back("--resume");
+  const auto resumed = run_cli(again);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("resumed " + (out / "steps-2").string() + " at iteration 2"), std::string::npos)
+      << resumed.out;
+}
+
+TEST(TrainActiveCli, ACurriculumThatDoesNotIncreaseIsOneLineErrorAndTouchesNothing) {
+  const auto out = temp_dir("train_active_cli_bad") / "run";
+  for (const auto& [curriculum, message] : std::vector<std::pair<std::string, std::string>>{
+           {"2,1", "curriculum: 2,1: lengths must increase"},
+           {"0,1", "curriculum: 0,1: exploration lengths must be at least 1"},
+           {"1,x", "'1,x': entry 'x' is not an integer"}}) {
+    const auto r = run_cli(active_args(out, curriculum));
+    EXPECT_EQ(r.exit_code, 1) << curriculum;
+    EXPECT_EQ(r.err.rfind("avln: error: --curriculum: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(TrainActiveCli, AnActiveCheckpointIsNotAFollower) {
+  const auto dir = temp_dir("train_active_cli_kind");
+  ASSERT_EQ(run_cli(active_args(dir / "run", "1")).exit_code, 0);
+  const auto active = dir / "run" / "steps-1" / "best.pt";
+  const auto r = run_cli(active_args(dir / "again", "1", active));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "avln: error: " + active.string() +
+                       ": avln/kind: an active checkpoint, expected a follower checkpoint\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "again"));
+}
+
+TEST(TrainActiveCli, AFollowerTrainedOnOtherObservationsIsOneLineError) {
+  const auto out = temp_dir("train_active_cli_spec") / "run";
+  auto args = active_args(out, "1");
+  const auto at = std::find(args.begin(), args.end(), "--object-min-count");
+  ASSERT_NE(at, args.end());
+  *(at + 1) = "4";
+  const auto r = run_cli(args);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(
+      r.err.rfind("avln: error: " + follower().string() + ": observations: the follower was trained on ", 0),
+      0u)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace avln::test
+#endif
