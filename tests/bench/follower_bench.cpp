@@ -1,6 +1,7 @@
 // Follower speed on the embedded synthetic world: training iterations per second (teacher forcing,
-// and the IL + A2C mixture) and inference episodes per second, on 1 libtorch thread.
-// The PyTorch peer is tests/bench/python/follower_reference.py (same model sizes and batch).
+// and the IL + A2C mixture) and inference episodes per second, on 1 libtorch thread; the active
+// agent's imitation iteration beside them. The PyTorch peers are tests/bench/python/
+// follower_reference.py and active_reference.py (same model sizes and batch).
 // Usage: build/tests/bench/follower_bench [--benchmark_filter=Train]
 #include <benchmark/benchmark.h>
 
@@ -8,6 +9,7 @@
 #include <avln/graph/data/tokenizer.hpp>
 #include <avln/graph/panorama.hpp>
 #include <avln/planners/navigator.hpp>
+#include <avln/policy/active_trainer.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/runtime.hpp>
 #include <avln/policy/trainer.hpp>
@@ -126,7 +128,24 @@ void BM_RolloutShape(benchmark::State& state) {
   state.counters["candidates_per_step"] = shape.candidates / shape.steps;
 }
 
+// The active agent (follower + the paper's explorer) trained by imitation with exploration length S
+// (range 0): the peer is tests/bench/python/active_reference.py --explore S.
+void BM_TrainActiveTeacher(benchmark::State& state) {
+  policy::configure_process_runtime(1);
+  const auto& w = world();
+  policy::ActiveAgent agent(w.follower(), {}, 1);
+  policy::ActiveTrainer t(
+      agent, *w.scans, w.features, w.train->episodes(),
+      {.navigation = {.batch = kBatch, .feedback = policy::Feedback::teacher, .learning_rate = 1e-4},
+       .max_exploration_steps = static_cast<int>(state.range(0))});
+  t.step();  // warm-up
+  for (auto _ : state) benchmark::DoNotOptimize(t.step());
+  state.counters["it/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 BENCHMARK(BM_TrainTeacher)->Unit(benchmark::kMillisecond)->MinTime(5);
+BENCHMARK(BM_TrainActiveTeacher)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_TrainMix)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_Inference)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_RolloutShape)->Unit(benchmark::kMillisecond)->Iterations(1);
