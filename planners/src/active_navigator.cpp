@@ -436,14 +436,8 @@ std::vector<ActiveEpisode> ActiveNavigator::run(std::span<const graph::Episode> 
 
 std::vector<ActiveEpisode> ActiveNavigator::run_all(std::span<const graph::Episode> episodes,
                                                     std::size_t batch_size, ActiveNavigatorVisitor* visitor) {
-  if (batch_size == 0) throw Error("", "batch size", "must be positive");
-  std::vector<ActiveEpisode> out;
-  out.reserve(episodes.size());
-  for (std::size_t begin = 0; begin < episodes.size(); begin += batch_size) {
-    auto batch = run(episodes.subspan(begin, std::min(batch_size, episodes.size() - begin)), visitor);
-    for (auto& e : batch) out.push_back(std::move(e));
-  }
-  return out;
+  return detail::run_in_batches(episodes, batch_size,
+                                [&](std::span<const graph::Episode> batch) { return run(batch, visitor); });
 }
 
 }  // namespace avln::planners

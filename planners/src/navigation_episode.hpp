@@ -3,8 +3,10 @@
 // guard that closes a scorer's (or explorer's) batch.
 #pragma once
 
+#include <algorithm>
 #include <avln/graph/discrete_motion.hpp>
 #include <avln/graph/scan_set.hpp>
+#include <avln/planners/error.hpp>
 #include <avln/planners/navigator.hpp>
 #include <avln/planners/observation_source.hpp>
 #include <exception>
@@ -44,6 +46,20 @@ void check_logits(std::span<const StepObservation> observations, std::span<const
 
 // The action `choice` picks: the teacher's, a sample of softmax(logits), or the argmax.
 int choose_action(Choice choice, const Logits& logits, int teacher, std::mt19937_64& rng);
+
+// Runs `run_batch` on consecutive batches of `batch_size` episodes and concatenates what it returns.
+// Throws planners::Error for a batch size of 0.
+template <class RunBatch>
+auto run_in_batches(std::span<const graph::Episode> episodes, std::size_t batch_size, RunBatch run_batch) {
+  if (batch_size == 0) throw Error("", "batch size", "must be positive");
+  decltype(run_batch(episodes)) out;
+  out.reserve(episodes.size());
+  for (std::size_t begin = 0; begin < episodes.size(); begin += batch_size) {
+    auto batch = run_batch(episodes.subspan(begin, std::min(batch_size, episodes.size() - begin)));
+    for (auto& e : batch) out.push_back(std::move(e));
+  }
+  return out;
+}
 
 // Closes a batch however a run leaves it: close() once after an open that returned. When an exception
 // is already on its way out, an exception of close() is dropped so that the first one reaches the

@@ -199,14 +199,8 @@ std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode>
 
 std::vector<graph::EpisodeResult> Navigator::run_all(std::span<const graph::Episode> episodes,
                                                      std::size_t batch_size, NavigatorVisitor* visitor) {
-  if (batch_size == 0) throw Error("", "batch size", "must be positive");
-  std::vector<graph::EpisodeResult> results;
-  results.reserve(episodes.size());
-  for (std::size_t begin = 0; begin < episodes.size(); begin += batch_size) {
-    auto batch = run(episodes.subspan(begin, std::min(batch_size, episodes.size() - begin)), visitor);
-    for (auto& r : batch) results.push_back(std::move(r));
-  }
-  return results;
+  return detail::run_in_batches(episodes, batch_size,
+                                [&](std::span<const graph::Episode> batch) { return run(batch, visitor); });
 }
 
 }  // namespace avln::planners
