@@ -126,6 +126,7 @@ struct ActiveCliOptions {
   int threads = 1;
   int knowledge = -1;  // -1: the follower's hidden size
   std::string exploration_imitation = "teacher-path";
+  std::string exploration_reward = "paper";
   double step_reward = -0.1;
   std::size_t object_min_count = 5;
   int max_steps = 35;
@@ -245,6 +246,7 @@ void train_active(const ActiveCliOptions& o) {
   t.navigation.learning_rate = o.lr;
   t.navigation.max_steps = o.max_steps;
   t.exploration_imitation = parse_enum<policy::ExplorationImitation>(o.exploration_imitation).value();
+  t.exploration_reward = parse_enum<policy::ExplorationReward>(o.exploration_reward).value();
   t.exploration_step_reward = o.step_reward;
   t.max_exploration_steps = lengths.back();
   d.check_validation(*observations.features, o.val);
@@ -311,6 +313,9 @@ void add_active_command(CLI::App& train) {
   a->add_option("--exploration-imitation", o->exploration_imitation,
                 "teacher-path (the paper) | every-step (the released code)")
       ->check(CLI::IsMember({"teacher-path", "every-step"}));
+  a->add_option("--exploration-reward", o->exploration_reward,
+                "paper (r^nv after - r^nv before, spread over the steps) | released (A20's round reward)")
+      ->check(CLI::IsMember({"paper", "released"}));
   a->add_option("--step-reward", o->step_reward, "exploration reward per step, beta (default -0.1)");
   a->add_option("--object-min-count", o->object_min_count,
                 "object vocabulary cut-off the follower was trained with (checked against the data)");

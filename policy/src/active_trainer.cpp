@@ -51,8 +51,12 @@ class ActiveTargets final : public planners::ActiveNavigatorVisitor {
       auto& slot = slot_state(obs.slot);
       if (q.round == 0) {  // the navigation rewards of this step, and its action before exploration
         slot.rewards.clear();
-        for (int a = 0; a <= obs.stop_action(); ++a)
+        slot.distances.clear();
+        for (int a = 0; a <= obs.stop_action(); ++a) {
           slot.rewards.push_back(detail::navigation_reward(scans_, options_.navigation, obs, a));
+          slot.distances.push_back(detail::distance_after(scans_, obs, a));
+        }
+        slot.stop = obs.stop_action();
         slot.before = planners::argmax_action(*q.navigation_logits);
       }
       teachers.push_back(q.teacher_action);
@@ -78,12 +82,22 @@ class ActiveTargets final : public planners::ActiveNavigatorVisitor {
                std::span<const planners::Logits> after) override {
     for (std::size_t j = 0; j < ends.size(); ++j) {
       auto& slot = slot_state(ends[j].slot);
-      const auto best = static_cast<std::size_t>(planners::argmax_action(after[j]));
-      const double gain = slot.rewards.at(best) - slot.rewards.at(static_cast<std::size_t>(slot.before));
+      const int best = planners::argmax_action(after[j]);
+      const double beta = options_.exploration_step_reward;
       const auto steps = static_cast<std::size_t>(ends[j].steps);
-      for (std::size_t i = 0; i < slot.open.size(); ++i)
-        slot.open[i].reward =
-            i < steps ? gain / static_cast<double>(steps) + options_.exploration_step_reward : 0.0;
+      if (options_.exploration_reward == ExplorationReward::paper) {
+        const double gain = slot.rewards.at(static_cast<std::size_t>(best)) -
+                            slot.rewards.at(static_cast<std::size_t>(slot.before));
+        for (std::size_t i = 0; i < slot.open.size(); ++i)
+          slot.open[i].reward = i < steps ? gain / static_cast<double>(steps) + beta : 0.0;
+      } else {
+        const double before = slot.distances.at(static_cast<std::size_t>(slot.before));
+        const double now = slot.distances.at(static_cast<std::size_t>(best));
+        const double radius = options_.navigation.success_distance;
+        double round = (before > now ? 1.0 : 0.0) - (before < now ? 1.0 : 0.0) + beta;
+        if (best == slot.stop) round += 3.0 * ((now < radius ? 1.0 : 0.0) - (now > radius ? 1.0 : 0.0));
+        for (auto& d : slot.open) d.reward = round;
+      }
       directions.push_back(std::move(slot.open));
       slot.open.clear();
     }
@@ -91,8 +105,10 @@ class ActiveTargets final : public planners::ActiveNavigatorVisitor {
 
  private:
   struct Slot {
-    std::vector<double> rewards;  // r^nv of each action at this navigation step
-    int before = 0;
+    std::vector<double> rewards;    // r^nv of each action at this navigation step
+    std::vector<double> distances;  // the goal distance after each action
+    int before = 0;                 // the argmax action before the step's exploration
+    int stop = 0;
     std::vector<Decision> open;  // the decisions of the direction in progress
   };
   Slot& slot_state(std::size_t slot) {
@@ -215,6 +231,7 @@ std::string ActiveTrainOptions::to_json() const {
   w.raw("{").key("navigation").raw(navigation.to_json()).raw(",");
   w.key("max_exploration_steps").num(max_exploration_steps).raw(",");
   w.key("exploration_imitation").str(enum_name(exploration_imitation)).raw(",");
+  w.key("exploration_reward").str(enum_name(exploration_reward)).raw(",");
   w.key("exploration_step_reward").num(exploration_step_reward).raw("}");
   return w.take();
 }
@@ -230,14 +247,14 @@ ActiveTrainOptions ActiveTrainOptions::from_json(const std::string& json, const 
   o.navigation = TrainOptions::from_json(std::string(simdjson::to_string(navigation)), source);
   o.max_exploration_steps = static_cast<int>(
       avln::detail::integer<Error>(field("max_exploration_steps"), source, item("max_exploration_steps")));
-  const auto name =
-      avln::detail::string<Error>(field("exploration_imitation"), source, item("exploration_imitation"));
-  const auto imitation = parse_enum<ExplorationImitation>(name);
-  if (!imitation)
-    throw Error(
-        source, item("exploration_imitation"),
-        "unknown '" + std::string(name) + "' (expected " + enum_choices<ExplorationImitation>() + ")");
-  o.exploration_imitation = *imitation;
+  auto choice = [&]<class E>(const char* key, E) {
+    const auto name = avln::detail::string<Error>(field(key), source, item(key));
+    const auto value = parse_enum<E>(name);
+    if (!value) throw Error(source, item(key), "unknown '" + name + "' (expected " + enum_choices<E>() + ")");
+    return *value;
+  };
+  o.exploration_imitation = choice("exploration_imitation", ExplorationImitation{});
+  o.exploration_reward = choice("exploration_reward", ExplorationReward{});
   o.exploration_step_reward =
       avln::detail::number<Error>(field("exploration_step_reward"), source, item("exploration_step_reward"));
   return o;

@@ -15,6 +15,13 @@ void RolloutTargets::on_step(int, std::span<const planners::StepObservation> obs
   steps.push_back(std::move(data));
 }
 
+double distance_after(const graph::ScanSet& scans, const planners::StepObservation& obs, int action) {
+  if (action == obs.stop_action()) return obs.distance_to_goal;
+  return scans.paths(obs.scan->name())
+      .distance((*obs.candidates)[static_cast<std::size_t>(action)].viewpoint,
+                obs.scan->index(obs.episode->goal()));
+}
+
 double navigation_reward(const graph::ScanSet& scans, const TrainOptions& options,
                          const planners::StepObservation& obs, int action) {
   const bool paper = options.reward == RewardKind::paper;
@@ -22,10 +29,7 @@ double navigation_reward(const graph::ScanSet& scans, const TrainOptions& option
     const double bonus = paper ? 3.0 : 2.0;
     return obs.distance_to_goal < options.success_distance ? bonus : -bonus;
   }
-  const auto& paths = scans.paths(obs.scan->name());
-  const double after =
-      paths.distance((*obs.candidates)[action].viewpoint, obs.scan->index(obs.episode->goal()));
-  const double change = obs.distance_to_goal - after;
+  const double change = obs.distance_to_goal - distance_after(scans, obs, action);
   if (paper) return change;
   return change > 0 ? 1.0 : change < 0 ? -1.0 : 0.0;
 }

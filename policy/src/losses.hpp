@@ -21,6 +21,8 @@ struct StepTargets {
   std::vector<double> rewards;
 };
 
+// The distance to the goal (metres) after `action` at the observation (STOP: where it is).
+double distance_after(const graph::ScanSet& scans, const planners::StepObservation& obs, int action);
 // The navigation reward of `action` at the observation, by options.reward (see trainer.hpp).
 double navigation_reward(const graph::ScanSet& scans, const TrainOptions& options,
                          const planners::StepObservation& obs, int action);

@@ -49,9 +49,12 @@ TEST(ActiveTrainer, ImitationReducesTheLoss) {
 
 TEST(ActiveTrainer, SampleAndMixFeedbackGiveFiniteNavigationAndExplorationTerms) {
   const auto& w = test::policy_world();
-  for (auto feedback : {Feedback::sample, Feedback::mix}) {
+  for (auto [feedback, reward] : {std::pair{Feedback::sample, ExplorationReward::paper},
+                                  std::pair{Feedback::mix, ExplorationReward::released}}) {
     auto a = agent(w);
-    ActiveTrainer t(a, w.scans, w.features(), test::episodes(w.train, 8), options(feedback));
+    auto o = options(feedback);
+    o.exploration_reward = reward;
+    ActiveTrainer t(a, w.scans, w.features(), test::episodes(w.train, 8), o);
     for (int i = 0; i < 2; ++i) {
       const auto l = t.step();
       EXPECT_TRUE(std::isfinite(l.a2c) && std::isfinite(l.exploration_a2c) && std::isfinite(l.total));
@@ -86,6 +89,27 @@ TEST(ActiveTrainer, ResumeGivesTheSameLossesAndParametersAsAnUninterruptedRun) {
   a.save(dir / "a.pt");
   c.save(dir / "c.pt");
   EXPECT_EQ(graph::read_text_file(dir / "a.pt"), graph::read_text_file(dir / "c.pt"));
+}
+
+TEST(ActiveTrainer, AnExceptionMidStepLeavesTheTrainerAsBefore) {
+  const auto& w = test::policy_world();
+  const auto train = test::episodes(w.train, 8);
+  test::BreakableObservations obs(w.features());
+  auto a = agent(w), b = agent(w);
+  ActiveTrainer ta(a, w.scans, obs, train, options(Feedback::mix));
+  ActiveTrainer tb(b, w.scans, w.features(), train, options(Feedback::mix));
+  ta.step();
+  tb.step();
+  obs.broken = true;
+  EXPECT_NE(test::error_of<Error>([&] { ta.step(); }).find("the follower expects 36x"), std::string::npos);
+  EXPECT_FALSE(a.training());
+  EXPECT_EQ(ta.iteration(), 1);
+  obs.broken = false;
+  EXPECT_EQ(ta.step().total, tb.step().total);  // the same batch, dropout and samples as without the failure
+  const auto dir = test::temp_dir("active_trainer_exception");
+  a.save(dir / "a.pt");
+  b.save(dir / "b.pt");
+  EXPECT_EQ(graph::read_text_file(dir / "a.pt"), graph::read_text_file(dir / "b.pt"));
 }
 
 TEST(ActiveTrainer, CheckpointsOfAnotherKindOrOtherOptionsAreRefused) {
@@ -124,6 +148,7 @@ TEST(ActiveTrainer, OptionsJsonRoundTripsAndNamesTheImitationRule) {
   auto o = options(Feedback::sample, 3);
   o.navigation.seed = (std::uint64_t{1} << 63) + 5;
   o.exploration_imitation = ExplorationImitation::every_step;
+  o.exploration_reward = ExplorationReward::released;
   EXPECT_EQ(ActiveTrainOptions::from_json(o.to_json(), "x"), o);
   auto json = o.to_json();
   json.replace(json.find("\"every-step\""), 12, "\"every-where\"");

@@ -1,6 +1,7 @@
 // Shared pieces of the policy tests, built with the production code: a small synthetic world (written
 // to a folder of this process), its object observations from an ObservationSpec, the instruction
-// vocabulary and encoder, small followers; and the real-data counterparts for the few real tests.
+// vocabulary and encoder, small followers, observations that can be broken mid-rollout; and the
+// real-data counterparts for the few real tests.
 // Usage: const auto& w = avln::test::policy_world();  auto f = avln::test::small_follower(w);
 //        avln::planners::Navigator nav(w.scans, f, {}, w.features());
 #pragma once
@@ -122,6 +123,22 @@ inline policy::InstructionEncoder encoder(const PolicyData& d) {
 inline policy::Follower small_follower(const PolicyData& d, std::uint64_t seed = 1, int hidden = 32) {
   return policy::Follower(small_config(d, hidden), encoder(d), seed);
 }
+
+// Features of the wrong width while `broken` is set (the follower rejects them mid-rollout).
+class BreakableObservations final : public planners::ObservationSource {
+ public:
+  explicit BreakableObservations(const planners::ObservationSource& inner) : inner_(inner) {}
+  bool broken = false;
+  int feature_size() const override { return inner_.feature_size(); }
+  bool has(const graph::Scan& scan, graph::VertexId v) const override { return inner_.has(scan, v); }
+  void fill(planners::StepObservation& obs) const override {
+    inner_.fill(obs);
+    if (broken) obs.panorama.conservativeResize(obs.panorama.rows(), obs.panorama.cols() - 1);
+  }
+
+ private:
+  const planners::ObservationSource& inner_;
+};
 
 // The first n episodes from `offset` (wrapping around).
 inline std::vector<graph::Episode> episodes(const std::vector<graph::Episode>& all, std::size_t n,

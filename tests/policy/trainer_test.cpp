@@ -86,26 +86,10 @@ TEST(Trainer, ResumeGivesTheSameParametersAsAnUninterruptedRun) {
   for (std::size_t i = 0; i < ra.size(); ++i) EXPECT_EQ(ra[i].trajectory, rc[i].trajectory);
 }
 
-// Features of the wrong width while `broken` is set (the follower rejects them mid-rollout).
-class BreakableObservations final : public planners::ObservationSource {
- public:
-  explicit BreakableObservations(const planners::ObservationSource& inner) : inner_(inner) {}
-  bool broken = false;
-  int feature_size() const override { return inner_.feature_size(); }
-  bool has(const graph::Scan& scan, graph::VertexId v) const override { return inner_.has(scan, v); }
-  void fill(planners::StepObservation& obs) const override {
-    inner_.fill(obs);
-    if (broken) obs.panorama.conservativeResize(obs.panorama.rows(), obs.panorama.cols() - 1);
-  }
-
- private:
-  const planners::ObservationSource& inner_;
-};
-
 TEST(Trainer, AnExceptionMidStepLeavesTheTrainerAsBefore) {
   const auto& w = test::policy_world();
   const auto train = test::episodes(w.train, 8);
-  BreakableObservations obs(w.features());
+  test::BreakableObservations obs(w.features());
   auto a = test::small_follower(w), b = test::small_follower(w);
   FollowerTrainer ta(a, w.scans, obs, train, options(Feedback::mix));
   FollowerTrainer tb(b, w.scans, w.features(), train, options(Feedback::mix));

@@ -19,7 +19,10 @@
 //                    r^ep = r^nv(after) - r^nv(before) (argmax navigation actions before the step's
 //                    exploration and after this direction's fold, r^nv the navigation reward) is spread
 //                    over its S_k steps: each decision that moved the explorer gets r^ep / S_k + beta,
-//                    a final STOP 0; R = r + gamma R', critic b^ep(h^ep) (h^ep_0 = h^nv); a where() STOP
+//                    a final STOP 0 (ExplorationReward::released: every decision gets A20's round
+//                    reward sign(d_before - d_after) + 3 ([d_after < 3 m] - [d_after > 3 m]) [after = STOP]
+//                    + beta, d the goal distance after each action);
+//                    R = r + gamma R', critic b^ep(h^ep) (h^ep_0 = h^nv); a where() STOP
 //                    is a decision of return 0. Loss per decision: -log p A + 0.5 (R - b)^2 - 0.01 H, summed
 //                    and divided by the number of decisions.
 //   mix              ml_weight * (teacher rollout's loss) + the sample rollout's, one Adam step.
@@ -38,6 +41,9 @@ namespace avln::policy {
 
 // Which exploration steps the explore() imitation covers: those on the teacher's path | all.
 enum class ExplorationImitation { teacher_path, every_step };
+// The exploration reward of a direction (docs/agent.md 5.4): the paper's, spread over its steps | the
+// released code's (A20), given whole to every decision.
+enum class ExplorationReward { paper, released };
 
 }  // namespace avln::policy
 
@@ -47,6 +53,12 @@ struct avln::EnumNames<avln::policy::ExplorationImitation> {
       {{avln::policy::ExplorationImitation::teacher_path, "teacher-path"},
        {avln::policy::ExplorationImitation::every_step, "every-step"}}};
 };
+template <>
+struct avln::EnumNames<avln::policy::ExplorationReward> {
+  static constexpr std::array<std::pair<avln::policy::ExplorationReward, std::string_view>, 2> table{
+      {{avln::policy::ExplorationReward::paper, "paper"},
+       {avln::policy::ExplorationReward::released, "released"}}};
+};
 
 namespace avln::policy {
 
@@ -54,7 +66,8 @@ struct ActiveTrainOptions {
   TrainOptions navigation;        // batch, seed, feedback, rewards, optimiser, step limit (gamma: both)
   int max_exploration_steps = 4;  // S >= 1 (a curriculum stage's)
   ExplorationImitation exploration_imitation = ExplorationImitation::teacher_path;
-  double exploration_step_reward = -0.1;  // beta
+  ExplorationReward exploration_reward = ExplorationReward::paper;
+  double exploration_step_reward = -0.1;  // beta (both rewards)
 
   bool operator==(const ActiveTrainOptions&) const = default;
   // One-line JSON (the navigation options nested), and its inverse (throws policy::Error naming
