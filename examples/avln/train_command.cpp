@@ -127,6 +127,7 @@ struct ActiveCliOptions {
   int knowledge = -1;  // -1: the follower's hidden size
   std::string exploration_imitation = "teacher-path";
   std::string exploration_reward = "paper";
+  std::string imitation_exploration = "teacher";
   double step_reward = -0.1;
   std::size_t object_min_count = 5;
   int max_steps = 35;
@@ -248,6 +249,7 @@ void train_active(const ActiveCliOptions& o) {
   t.exploration_imitation = parse_enum<policy::ExplorationImitation>(o.exploration_imitation).value();
   t.exploration_reward = parse_enum<policy::ExplorationReward>(o.exploration_reward).value();
   t.exploration_step_reward = o.step_reward;
+  t.imitation_exploration = parse_enum<planners::Choice>(o.imitation_exploration).value();
   t.max_exploration_steps = lengths.back();
   d.check_validation(*observations.features, o.val);
 
@@ -316,6 +318,10 @@ void add_active_command(CLI::App& train) {
   a->add_option("--exploration-reward", o->exploration_reward,
                 "paper (r^nv after - r^nv before, spread over the steps) | released (A20's round reward)")
       ->check(CLI::IsMember({"paper", "released"}));
+  a->add_option("--imitation-exploration", o->imitation_exploration,
+                "how the imitation rollout explores: teacher (forced: the teacher's direction and path) | "
+                "sample | argmax (the agent's own choices, teacher targets)")
+      ->check(CLI::IsMember({"teacher", "sample", "argmax"}));
   a->add_option("--step-reward", o->step_reward, "exploration reward per step, beta (default -0.1)");
   a->add_option("--object-min-count", o->object_min_count,
                 "object vocabulary cut-off the follower was trained with (checked against the data)");

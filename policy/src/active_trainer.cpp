@@ -213,12 +213,14 @@ torch::Tensor exploration_a2c(const detail::ActiveRecorder& recorder, const Acti
   return loss / static_cast<double>(std::max<std::size_t>(count, 1));
 }
 
-planners::ActiveOptions rollout_options(const ActiveTrainOptions& o, planners::Choice choice,
-                                        std::uint64_t seed) {
+// The options of a rollout: the navigation chosen by `navigation`, the gate and the exploration steps by
+// `exploration`.
+planners::ActiveOptions rollout_options(const ActiveTrainOptions& o, planners::Choice navigation,
+                                        planners::Choice exploration, std::uint64_t seed) {
   planners::ActiveOptions a;
-  a.navigation = {.choice = choice, .max_steps = o.navigation.max_steps, .seed = seed};
+  a.navigation = {.choice = navigation, .max_steps = o.navigation.max_steps, .seed = seed};
   a.gate = planners::ExplorationGate::learned;
-  a.exploration_choice = choice;
+  a.exploration_choice = exploration;
   a.max_exploration_steps = o.max_exploration_steps;
   a.exploration_seed = seed ^ 0xD1B54A32D192ED03ull;
   return a;
@@ -232,6 +234,7 @@ std::string ActiveTrainOptions::to_json() const {
   w.key("max_exploration_steps").num(max_exploration_steps).raw(",");
   w.key("exploration_imitation").str(enum_name(exploration_imitation)).raw(",");
   w.key("exploration_reward").str(enum_name(exploration_reward)).raw(",");
+  w.key("imitation_exploration").str(enum_name(imitation_exploration)).raw(",");
   w.key("exploration_step_reward").num(exploration_step_reward).raw("}");
   return w.take();
 }
@@ -255,6 +258,7 @@ ActiveTrainOptions ActiveTrainOptions::from_json(const std::string& json, const 
   };
   o.exploration_imitation = choice("exploration_imitation", ExplorationImitation{});
   o.exploration_reward = choice("exploration_reward", ExplorationReward{});
+  o.imitation_exploration = choice("imitation_exploration", planners::Choice{});
   o.exploration_step_reward =
       avln::detail::number<Error>(field("exploration_step_reward"), source, item("exploration_step_reward"));
   return o;
@@ -304,17 +308,21 @@ struct ActiveTrainer::State {
   }
 
   // One rollout; the agent's tensors land in `recorder` (attached by the caller's scope).
-  ActiveTargets rollout(std::span<const graph::Episode> batch, planners::Choice choice, std::uint64_t seed) {
+  ActiveTargets rollout(std::span<const graph::Episode> batch, planners::Choice navigation,
+                        planners::Choice exploration, std::uint64_t seed) {
     ActiveTargets targets(*scans, options);
-    planners::ActiveNavigator nav(*scans, *agent, *agent, rollout_options(options, choice, seed),
-                                  observations);
+    planners::ActiveNavigator nav(*scans, *agent, *agent,
+                                  rollout_options(options, navigation, exploration, seed), observations);
     nav.run(batch, &targets);
     return targets;
   }
 
   // The teacher rollout's navigation and exploration imitation losses.
-  std::pair<torch::Tensor, torch::Tensor> imitation(std::span<const graph::Episode> batch) {
-    const auto targets = rollout(batch, planners::Choice::teacher, 0);
+  // The teacher rollout's navigation and exploration imitation losses (exploration sampled with `seed`
+  // under ActiveTrainOptions::imitation_exploration = sample).
+  std::pair<torch::Tensor, torch::Tensor> imitation(std::span<const graph::Episode> batch,
+                                                    std::uint64_t seed) {
+    const auto targets = rollout(batch, planners::Choice::teacher, options.imitation_exploration, seed);
     return {detail::imitation_loss(navigation_records(recorder), targets.navigation.steps, batch.size()),
             exploration_imitation(recorder, targets, batch.size())};
   }
@@ -355,7 +363,8 @@ IterationLosses ActiveTrainer::step() {
     torch::Tensor loss = torch::zeros({});
     if (nav_options.feedback != Feedback::sample) {
       const detail::ActiveRecordingScope recording(*s.agent, s.recorder, true);
-      const auto [navigation, exploration] = s.imitation(batch);
+      const auto [navigation, exploration] =
+          s.imitation(batch, ~detail::sampling_seed(nav_options.seed, s.progress.iteration));
       out.imitation = navigation.item<double>();
       out.exploration_imitation = exploration.item<double>();
       loss = loss + (navigation + exploration) *
@@ -363,7 +372,7 @@ IterationLosses ActiveTrainer::step() {
     }
     if (nav_options.feedback != Feedback::teacher) {
       const detail::ActiveRecordingScope recording(*s.agent, s.recorder, true);
-      const auto targets = s.rollout(batch, planners::Choice::sample,
+      const auto targets = s.rollout(batch, planners::Choice::sample, planners::Choice::sample,
                                      detail::sampling_seed(nav_options.seed, s.progress.iteration));
       const auto navigation = detail::a2c_loss(
           navigation_records(s.recorder), targets.navigation.steps, batch.size(),
@@ -398,7 +407,7 @@ double ActiveTrainer::imitation_loss(std::span<const graph::Episode> episodes) {
     ~KeepGraph() { recorder.keep_graph = true; }
   } restore{s.recorder};
   const detail::ActiveRecordingScope recording(*s.agent, s.recorder, false);
-  const auto [navigation, exploration] = s.imitation(episodes);
+  const auto [navigation, exploration] = s.imitation(episodes, 0);
   return navigation.item<double>() + exploration.item<double>();
 }
 

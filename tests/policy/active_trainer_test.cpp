@@ -30,21 +30,25 @@ ActiveAgent agent(const test::PolicyData& w, std::uint64_t seed = 1) {
   return ActiveAgent(test::small_follower(w, seed), {.knowledge = 12}, seed);
 }
 
-TEST(ActiveTrainer, ImitationReducesTheLoss) {
+TEST(ActiveTrainer, ImitationReducesTheLossWhetherTheTeacherOrTheAgentExplores) {
   const auto& w = test::policy_world();
-  auto a = agent(w);
   const auto train = test::episodes(w.train, 8);
-  ActiveTrainer t(a, w.scans, w.features(), train, options());
-  const double before = t.imitation_loss(train);
-  for (int i = 0; i < 25; ++i) {
-    const auto l = t.step();
-    EXPECT_GT(l.exploration_imitation, 0.0);
-    EXPECT_EQ(l.a2c, 0.0);
+  for (const auto exploration : {planners::Choice::teacher, planners::Choice::sample}) {
+    auto a = agent(w);
+    auto o = options();
+    o.imitation_exploration = exploration;
+    ActiveTrainer t(a, w.scans, w.features(), train, o);
+    const double before = t.imitation_loss(train);
+    for (int i = 0; i < 20; ++i) {
+      const auto l = t.step();
+      EXPECT_GT(l.exploration_imitation, 0.0);
+      EXPECT_EQ(l.a2c, 0.0);
+    }
+    const double after = t.imitation_loss(train);
+    EXPECT_EQ(t.iteration(), 20);
+    EXPECT_LT(after, 0.8 * before) << enum_name(exploration) << ": " << before << " -> " << after;
+    EXPECT_FALSE(a.training());
   }
-  const double after = t.imitation_loss(train);
-  EXPECT_EQ(t.iteration(), 25);
-  EXPECT_LT(after, 0.8 * before) << before << " -> " << after;
-  EXPECT_FALSE(a.training());
 }
 
 TEST(ActiveTrainer, SampleAndMixFeedbackGiveFiniteNavigationAndExplorationTerms) {
@@ -149,6 +153,7 @@ TEST(ActiveTrainer, OptionsJsonRoundTripsAndNamesTheImitationRule) {
   o.navigation.seed = (std::uint64_t{1} << 63) + 5;
   o.exploration_imitation = ExplorationImitation::every_step;
   o.exploration_reward = ExplorationReward::released;
+  o.imitation_exploration = planners::Choice::argmax;
   EXPECT_EQ(ActiveTrainOptions::from_json(o.to_json(), "x"), o);
   auto json = o.to_json();
   json.replace(json.find("\"every-step\""), 12, "\"every-where\"");
