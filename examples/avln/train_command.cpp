@@ -124,6 +124,7 @@ struct ActiveCliOptions {
   double lr = policy::kDefaultLearningRate;
   long long val_every = 200;
   int threads = 1;
+  std::string explorer = "paper";
   int knowledge = -1;  // -1: the follower's hidden size
   std::string exploration_imitation = "teacher-path";
   std::string exploration_reward = "paper";
@@ -235,6 +236,7 @@ void train_active(const ActiveCliOptions& o) {
             " with --object-min-count " + std::to_string(o.object_min_count) + " (other observations)");
   const auto observations = policy::build_observations(config.observations, data / "BBox", d.scans);
   policy::ExplorerConfig explorer;
+  explorer.kind = parse_enum<policy::ExplorerKind>(o.explorer).value();  // checked by the option
   explorer.knowledge = o.knowledge > 0 ? o.knowledge : config.hidden;
   auto agent = policy::ActiveAgent::from_follower(o.follower, encode, explorer, o.seed);
 
@@ -309,8 +311,12 @@ void add_active_command(CLI::App& train) {
   a->add_option("--lr", o->lr, "Adam learning rate (default 1e-3, policy::kDefaultLearningRate)");
   a->add_option("--val-every", o->val_every, "iterations between validations")->check(CLI::PositiveNumber);
   a->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
+  a->add_option(
+       "--explorer", o->explorer,
+       "paper (knowledge LSTM, the default) | released (a second decoder from the follower's, and an MLP)")
+      ->check(CLI::IsMember({"paper", "released"}));
   a->add_option("--knowledge", o->knowledge,
-                "size of the explorer's knowledge state (default: the follower's hidden size)")
+                "paper: size of the explorer's knowledge state; released: width of its MLP (default: the follower's hidden size)")
       ->check(CLI::PositiveNumber);
   a->add_option("--exploration-imitation", o->exploration_imitation,
                 "teacher-path (the paper) | every-step (the released code)")

@@ -12,21 +12,34 @@
 namespace avln::policy {
 namespace detail {
 
-ExplorerNetImpl::ExplorerNetImpl(const FollowerConfig& f, const ExplorerConfig& e) {
-  const int h = f.hidden, features = f.feature_size, k = e.knowledge;
+ExplorerNetImpl::ExplorerNetImpl(const FollowerConfig& f, const ExplorerConfig& e) : kind(e.kind) {
+  const int h = f.hidden, features = f.feature_size, k = e.knowledge, visual = f.feature_size - f.angle_size;
   auto linear = [](int in, int out) {
     return torch::nn::Linear(torch::nn::LinearOptions(in, out).bias(false));
   };
-  where_attention = register_module("where_attention", SoftDotAttention(h, features));
-  where_query = register_module("where_query", linear(features + h, features));
-  history_attention = register_module("history_attention", SoftDotAttention(h, features));
-  explorer = register_module("explorer", torch::nn::LSTMCell(h + 2 * features, h));
-  knowledge_attention = register_module("knowledge_attention", SoftDotAttention(h, features));
-  knowledge = register_module("knowledge", torch::nn::LSTMCell(features, k));
-  step_query = register_module("step_query", linear(k + h, features));
-  residual = register_module("residual", linear(k, features - f.angle_size));
+  if (kind == ExplorerKind::paper) {
+    where_attention = register_module("where_attention", SoftDotAttention(h, features));
+    where_query = register_module("where_query", linear(features + h, features));
+    history_attention = register_module("history_attention", SoftDotAttention(h, features));
+    explorer = register_module("explorer", torch::nn::LSTMCell(h + 2 * features, h));
+    knowledge_attention = register_module("knowledge_attention", SoftDotAttention(h, features));
+    knowledge = register_module("knowledge", torch::nn::LSTMCell(features, k));
+    step_query = register_module("step_query", linear(k + h, features));
+    residual = register_module("residual", linear(k, visual));
+  } else {
+    decoder = register_module("decoder", AttentionDecoder(decoder_options(f)));
+    knowledge_mlp = register_module(
+        "knowledge_mlp",
+        torch::nn::Sequential(torch::nn::Linear(h, k),
+                              torch::nn::LeakyReLU(torch::nn::LeakyReLUOptions().negative_slope(0.1)),
+                              linear(k, visual)));
+  }
   critic = register_module(
       "critic", torch::nn::Sequential(torch::nn::Linear(h, h), torch::nn::ReLU(), torch::nn::Linear(h, 1)));
+}
+
+torch::Tensor ExplorerNetImpl::knowledge_residual(const torch::Tensor& state) {
+  return kind == ExplorerKind::paper ? residual(state) : knowledge_mlp->forward(state);
 }
 
 const ActiveAgent::Impl& ActiveAccess::impl(const ActiveAgent& agent) { return *agent.impl_; }
@@ -131,11 +144,129 @@ void clear_exploration(detail::ActiveSlot& s) {
   s.history_viewpoints.clear();
 }
 
+// The released explorer's step at the navigation viewpoint: its decoder from the navigation state
+// before this step on this step's inputs, with the candidates `candidates` (A x C x F); keeps the
+// resulting state as the slots' where-state.
+detail::DecoderStep released_where(ActiveAgent::Impl& m, const std::vector<std::size_t>& slots,
+                                   const torch::Tensor& candidates) {
+  std::vector<torch::Tensor> heading, panorama, h, c, ctx, mask;
+  for (const auto slot : slots) {
+    const auto& s = m.slots[slot];
+    heading.push_back(s.heading);
+    panorama.push_back(s.panorama);
+    h.push_back(s.before_h);
+    c.push_back(s.before_c);
+    ctx.push_back(s.ctx);
+    mask.push_back(s.lang_mask);
+  }
+  auto step = m.net->decoder(torch::stack(heading), torch::stack(panorama), candidates, torch::stack(h),
+                             torch::stack(c), torch::stack(ctx), torch::stack(mask));
+  for (std::size_t j = 0; j < slots.size(); ++j) {
+    auto& s = m.slots[slots[j]];
+    s.where_h = step.h_tilde[static_cast<std::int64_t>(j)];
+    s.where_c = step.c[static_cast<std::int64_t>(j)];
+  }
+  return step;
+}
+
+// Directions starting: the released explorer continues from the slot's where-state, computed here
+// when no where() call made it this round (the scripted gates).
+void released_start(ActiveAgent::Impl& m, const std::vector<std::size_t>& starting) {
+  std::vector<std::size_t> missing;
+  std::vector<torch::Tensor> features;
+  for (const auto slot : starting)
+    if (!m.slots[slot].where_h.defined()) {
+      missing.push_back(slot);
+      features.push_back(m.slots[slot].features);
+    }
+  if (!missing.empty()) released_where(m, missing, stack_rows(features).rows);
+  for (const auto slot : starting) {
+    auto& s = m.slots[slot];
+    s.h_ep = s.where_h;
+    s.c_ep = s.where_c;
+  }
+}
+
+// One paper explorer step for the slots (their state updated); the logits over `observed` and h^ep.
+std::pair<torch::Tensor, torch::Tensor> paper_step(ActiveAgent::Impl& m,
+                                                   const std::vector<std::size_t>& slots,
+                                                   const std::vector<torch::Tensor>& observed) {
+  std::vector<torch::Tensor> h_ep, c_ep, h_kw, c_kw, h_nv, actions, history;
+  for (const auto slot : slots) {
+    const auto& s = m.slots[slot];
+    h_ep.push_back(s.h_ep);
+    c_ep.push_back(s.c_ep);
+    h_kw.push_back(s.h_kw);
+    c_kw.push_back(s.c_kw);
+    h_nv.push_back(s.h_nv);
+    actions.push_back(s.action);
+    history.push_back(s.history);
+  }
+  auto& net = *m.net;
+  const auto previous = stack_rows(history);
+  const auto state = torch::stack(h_ep);
+  const auto x = net.history_attention(state, previous.rows, previous.attention, false).second;
+  const auto [h, c] = net.explorer(torch::cat({torch::stack(h_nv), x, torch::stack(actions)}, 1),
+                                   std::make_tuple(state, torch::stack(c_ep)));
+  const auto y = stack_rows(observed);
+  const auto gathered = net.knowledge_attention(h, y.rows, y.attention, false).second;
+  const auto [k, kc] = net.knowledge(gathered, std::make_tuple(torch::stack(h_kw), torch::stack(c_kw)));
+  const auto query = net.step_query(torch::cat({k, h}, 1));
+  const auto out = torch::bmm(y.rows, query.unsqueeze(2)).squeeze(2).masked_fill(y.padding, kMasked);
+  for (std::size_t j = 0; j < slots.size(); ++j) {
+    const auto row = static_cast<std::int64_t>(j);
+    auto& s = m.slots[slots[j]];
+    s.h_ep = h[row];
+    s.c_ep = c[row];
+    s.h_kw = k[row];
+    s.c_kw = kc[row];
+  }
+  return {out, h};
+}
+
+// One released explorer step: its decoder on the exploration viewpoints' inputs, continuing from its
+// own state; the logits and the LSTM output (critic input).
+std::pair<torch::Tensor, torch::Tensor> released_step(ActiveAgent::Impl& m,
+                                                      const std::vector<std::size_t>& slots,
+                                                      std::span<const planners::ExplorationQuery> queries,
+                                                      const std::vector<torch::Tensor>& observed) {
+  const std::int64_t f = m.follower.config().feature_size;
+  std::vector<double> headings, elevations;
+  std::vector<torch::Tensor> panorama, h, c, ctx, mask;
+  for (std::size_t j = 0; j < slots.size(); ++j) {
+    const auto& obs = queries[j].observation;
+    const auto& s = m.slots[slots[j]];
+    if (obs.panorama.rows() != graph::kViewCount || obs.panorama.cols() != f)
+      throw slot_error(slots[j], "exploration panorama of shape " + std::to_string(obs.panorama.rows()) +
+                                     "x" + std::to_string(obs.panorama.cols()) +
+                                     ", the explorer expects 36x" + std::to_string(f));
+    headings.push_back(obs.heading);
+    elevations.push_back(obs.elevation);
+    auto rows = torch::empty({graph::kViewCount, f});
+    std::memcpy(rows.data_ptr<float>(), obs.panorama.data(), sizeof(float) * graph::kViewCount * f);
+    panorama.push_back(rows);
+    h.push_back(s.h_ep);
+    c.push_back(s.c_ep);
+    ctx.push_back(s.ctx);
+    mask.push_back(s.lang_mask);
+  }
+  const auto y = stack_rows(observed);
+  const auto step = m.net->decoder(
+      detail::angle_features(headings, elevations, m.follower.config().angle_size), torch::stack(panorama),
+      y.rows, torch::stack(h), torch::stack(c), torch::stack(ctx), torch::stack(mask));
+  for (std::size_t j = 0; j < slots.size(); ++j) {
+    auto& s = m.slots[slots[j]];
+    s.h_ep = step.h_tilde[static_cast<std::int64_t>(j)];
+    s.c_ep = step.c[static_cast<std::int64_t>(j)];
+  }
+  return {step.logits.masked_fill(y.padding, kMasked), step.h};
+}
+
 }  // namespace
 
 std::string ExplorerConfig::to_json() const {
   avln::detail::JsonWriter w;
-  w.raw("{").key("knowledge").num(knowledge).raw("}");
+  w.raw("{").key("kind").str(enum_name(kind)).raw(",").key("knowledge").num(knowledge).raw("}");
   return w.take();
 }
 
@@ -144,6 +275,13 @@ ExplorerConfig ExplorerConfig::from_json(const std::string& json, const std::str
   const auto obj = avln::detail::object<Error>(avln::detail::parse_json<Error>(parser, json, source), source,
                                                "explorer config");
   ExplorerConfig c;
+  const auto kind = avln::detail::string<Error>(
+      avln::detail::field<Error>(obj, "kind", source, "explorer config"), source, "explorer config kind");
+  const auto parsed = parse_enum<ExplorerKind>(kind);
+  if (!parsed)
+    throw Error(source, "explorer config kind",
+                "unknown '" + kind + "' (expected " + enum_choices<ExplorerKind>() + ")");
+  c.kind = *parsed;
   c.knowledge = static_cast<int>(
       avln::detail::integer<Error>(avln::detail::field<Error>(obj, "knowledge", source, "explorer config"),
                                    source, "explorer config knowledge"));
@@ -155,6 +293,11 @@ ActiveAgent::ActiveAgent(Follower follower, ExplorerConfig explorer, std::uint64
   check_config(explorer);
   const auto& f = impl_->follower.config();
   impl_->net = detail::with_seeded_global_generator(seed, [&] { return detail::ExplorerNet(f, explorer); });
+  if (explorer.kind == ExplorerKind::released) {  // the released explorer starts as the follower's decoder
+    const torch::NoGradGuard no_grad;
+    const auto source = detail::FollowerAccess::net(impl_->follower)->decoder->named_parameters();
+    for (auto& p : impl_->net->decoder->named_parameters()) p.value().copy_(source[p.key()]);
+  }
   impl_->net->train(impl_->follower.training());
 }
 
@@ -230,6 +373,15 @@ void ActiveAgent::score(std::span<const planners::StepObservation> observations,
     s.viewpoints = viewpoints_of(*obs.candidates);
     s.folded.assign(obs.candidates->size(), false);
     s.scored = true;
+    if (m.config.kind == ExplorerKind::released) {
+      s.before_h = step.h_tilde_before[row];
+      s.before_c = step.c_before[row];
+      s.heading = step.action[row];
+      s.panorama = step.panorama[row];
+      s.ctx = step.ctx[row];
+      s.lang_mask = step.lang_mask[row];
+      s.where_h = s.where_c = torch::Tensor();
+    }
     if (m.recorder) {
       s.record = m.recorder->navigation.size();
       s.row = j;
@@ -276,10 +428,17 @@ void ActiveAgent::where(std::span<const planners::DirectionQuery> queries,
     return;
   }
   const auto v = stack_rows(features);
-  const auto h = torch::stack(states);
-  const auto summary = m.net->where_attention(h, v.rows, v.attention, false).second;
-  const auto query = m.net->where_query(torch::cat({summary, h}, 1));
-  const auto out = torch::bmm(v.rows, query.unsqueeze(2)).squeeze(2).masked_fill(v.padding, kMasked);
+  torch::Tensor out, h;
+  if (m.config.kind == ExplorerKind::paper) {
+    h = torch::stack(states);
+    const auto summary = m.net->where_attention(h, v.rows, v.attention, false).second;
+    const auto query = m.net->where_query(torch::cat({summary, h}, 1));
+    out = torch::bmm(v.rows, query.unsqueeze(2)).squeeze(2).masked_fill(v.padding, kMasked);
+  } else {
+    const auto step = released_where(m, slots, v.rows);
+    out = step.logits.masked_fill(v.padding, kMasked);
+    h = step.h;
+  }
   copy_rows(out, sizes, logits);
   if (m.recorder) {
     auto explored = v.padding.clone();
@@ -296,9 +455,9 @@ void ActiveAgent::explore(std::span<const planners::ExplorationQuery> queries,
   auto& m = *impl_;
   const torch::AutoGradMode grad_mode(m.keep_graph());
   const std::int64_t f = m.follower.config().feature_size;
-  std::vector<torch::Tensor> h_ep, c_ep, h_kw, c_kw, h_nv, actions, history, observed;
+  std::vector<torch::Tensor> observed;
   std::vector<std::int64_t> sizes;
-  std::vector<std::size_t> slots;
+  std::vector<std::size_t> slots, starting;
   for (const auto& q : queries) {
     const std::size_t slot = q.observation.slot;
     auto& s = scored_slot(m, slot);
@@ -311,9 +470,13 @@ void ActiveAgent::explore(std::span<const planners::ExplorationQuery> queries,
       if (s.direction >= 0)
         throw slot_error(slot, "direction " + std::to_string(s.direction) + " is still being explored");
       s.direction = q.direction;
-      s.h_ep = s.h_nv;
-      s.c_ep = torch::zeros_like(s.h_nv);
-      s.h_kw = s.c_kw = torch::zeros({m.config.knowledge});
+      if (m.config.kind == ExplorerKind::paper) {
+        s.h_ep = s.h_nv;
+        s.c_ep = torch::zeros_like(s.h_nv);
+        s.h_kw = s.c_kw = torch::zeros({m.config.knowledge});
+      } else {
+        starting.push_back(slot);
+      }
       s.history = s.features;
       s.history_viewpoints = s.viewpoints;
       s.action = s.features[q.direction];
@@ -331,13 +494,6 @@ void ActiveAgent::explore(std::span<const planners::ExplorationQuery> queries,
                                    ", not a candidate of the previous one");
       s.action = s.history[at - s.history_viewpoints.begin()];
     }
-    h_ep.push_back(s.h_ep);
-    c_ep.push_back(s.c_ep);
-    h_kw.push_back(s.h_kw);
-    c_kw.push_back(s.c_kw);
-    h_nv.push_back(s.h_nv);
-    actions.push_back(s.action);
-    history.push_back(s.history);
     observed.push_back(candidate_rows(q.observation, f));
     sizes.push_back(observed.back().size(0));
     slots.push_back(slot);
@@ -346,25 +502,12 @@ void ActiveAgent::explore(std::span<const planners::ExplorationQuery> queries,
     logits.clear();
     return;
   }
-  auto& net = *m.net;
-  const auto previous = stack_rows(history);
-  const auto state = torch::stack(h_ep);
-  const auto x = net.history_attention(state, previous.rows, previous.attention, false).second;
-  const auto [h, c] = net.explorer(torch::cat({torch::stack(h_nv), x, torch::stack(actions)}, 1),
-                                   std::make_tuple(state, torch::stack(c_ep)));
-  const auto y = stack_rows(observed);
-  const auto gathered = net.knowledge_attention(h, y.rows, y.attention, false).second;
-  const auto [k, kc] = net.knowledge(gathered, std::make_tuple(torch::stack(h_kw), torch::stack(c_kw)));
-  const auto query = net.step_query(torch::cat({k, h}, 1));
-  const auto out = torch::bmm(y.rows, query.unsqueeze(2)).squeeze(2).masked_fill(y.padding, kMasked);
+  if (!starting.empty()) released_start(m, starting);
+  const auto [out, h] = m.config.kind == ExplorerKind::paper ? paper_step(m, slots, observed)
+                                                             : released_step(m, slots, queries, observed);
   copy_rows(out, sizes, logits);
   for (std::size_t j = 0; j < queries.size(); ++j) {
-    const auto row = static_cast<std::int64_t>(j);
     auto& s = m.slots[slots[j]];
-    s.h_ep = h[row];
-    s.c_ep = c[row];
-    s.h_kw = k[row];
-    s.c_kw = kc[row];
     s.history = observed[j];
     s.history_viewpoints = viewpoints_of(*queries[j].observation.candidates);
     s.steps = queries[j].step;
@@ -384,9 +527,9 @@ void ActiveAgent::fold(std::span<const planners::DirectionEnd> ends,
       throw slot_error(e.slot, "fold() of direction " + std::to_string(e.direction) + " after " +
                                    std::to_string(e.steps) + " steps, but " + std::to_string(s.steps) +
                                    " steps of direction " + std::to_string(s.direction) + " were explored");
-    knowledge.push_back(s.h_kw);
+    knowledge.push_back(m.config.kind == ExplorerKind::paper ? s.h_kw : s.h_ep);
   }
-  const auto residuals = m.net->residual(torch::stack(knowledge));
+  const auto residuals = m.net->knowledge_residual(torch::stack(knowledge));
   const auto angle = torch::zeros({m.follower.config().angle_size});
   for (std::size_t j = 0; j < ends.size(); ++j) {
     auto& s = m.slots[ends[j].slot];
@@ -412,6 +555,7 @@ void ActiveAgent::fold(std::span<const planners::DirectionEnd> ends,
             values[static_cast<std::int64_t>(k)].item<float>();
     if (m.recorder) m.recorder->navigation[s.record].logits[s.row] = s.logits;
     clear_exploration(s);
+    s.where_h = s.where_c = torch::Tensor();  // the next round starts from the updated candidates
   }
 }
 

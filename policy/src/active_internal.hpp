@@ -13,8 +13,10 @@
 namespace avln::policy::detail {
 
 // The paper's explorer (docs/agent.md 3), saved under "explorer/...".
+// The paper's modules or the released ones (by ExplorerConfig::kind), and the critic.
 struct ExplorerNetImpl : torch::nn::Module {
   ExplorerNetImpl(const FollowerConfig& follower, const ExplorerConfig& explorer);
+  ExplorerKind kind;
   SoftDotAttention where_attention{nullptr};      // att(V~, h^nv)
   torch::nn::Linear where_query{nullptr};         // W^ep: [v^; h^nv] -> F
   SoftDotAttention history_attention{nullptr};    // att(Y_{s-1}, h^ep_{s-1})
@@ -23,8 +25,12 @@ struct ExplorerNetImpl : torch::nn::Module {
   torch::nn::LSTMCell knowledge{nullptr};         // LSTM^kw
   torch::nn::Linear step_query{nullptr};          // W^ep': [h^kw; h^ep] -> F
   torch::nn::Linear residual{nullptr};            // W^o: h^kw -> visual columns
+  AttentionDecoder decoder{nullptr};              // released: the explorer decoder
+  torch::nn::Sequential knowledge_mlp{nullptr};   // released: h~^ex -> visual columns
   torch::nn::Sequential critic{nullptr};          // b^ep(h^ep) for the exploration A2C
   torch::Tensor value(const torch::Tensor& h) { return critic->forward(h).squeeze(1); }
+  // The residual of the visual columns from a direction's final knowledge state.
+  torch::Tensor knowledge_residual(const torch::Tensor& state);
 };
 TORCH_MODULE(ExplorerNet);
 
@@ -43,10 +49,13 @@ struct ActiveSlot {
   // The direction being explored (direction < 0: none).
   int direction = -1;
   int steps = 0;
-  torch::Tensor h_ep, c_ep, h_kw, c_kw;
-  torch::Tensor history;  // Y_{s-1}: (K' + 1) x F
-  torch::Tensor action;   // a^ep_{s-1}: F
+  torch::Tensor h_ep, c_ep, h_kw, c_kw;  // released: h_ep, c_ep = the explorer decoder's (h~, c)
+  torch::Tensor history;                 // Y_{s-1}: (K' + 1) x F
+  torch::Tensor action;                  // a^ep_{s-1}: F
   std::vector<graph::VertexId> history_viewpoints;
+  // Released explorer: this step's decoder inputs, and the state its where-step left (this round).
+  torch::Tensor before_h, before_c, heading, panorama, ctx, lang_mask;
+  torch::Tensor where_h, where_c;
 };
 
 // The tensors of one rollout, in call order.

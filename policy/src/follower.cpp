@@ -17,16 +17,19 @@ FollowerNetImpl::FollowerNetImpl(const FollowerConfig& c) {
                                            .word_embedding = c.word_embedding,
                                            .hidden = c.hidden,
                                            .dropout = c.dropout}));
-  decoder =
-      register_module("decoder", AttentionDecoder(DecoderOptions{.feature_size = c.feature_size,
-                                                                 .angle_size = c.angle_size,
-                                                                 .action_embedding = c.action_embedding,
-                                                                 .hidden = c.hidden,
-                                                                 .dropout = c.dropout,
-                                                                 .feature_dropout = c.feature_dropout}));
+  decoder = register_module("decoder", AttentionDecoder(decoder_options(c)));
   critic = register_module(
       "critic", torch::nn::Sequential(torch::nn::Linear(c.hidden, c.hidden), torch::nn::ReLU(),
                                       torch::nn::Dropout(c.dropout), torch::nn::Linear(c.hidden, 1)));
+}
+
+DecoderOptions decoder_options(const FollowerConfig& c) {
+  return {.feature_size = c.feature_size,
+          .angle_size = c.angle_size,
+          .action_embedding = c.action_embedding,
+          .hidden = c.hidden,
+          .dropout = c.dropout,
+          .feature_dropout = c.feature_dropout};
 }
 
 FollowerNet& FollowerAccess::net(Follower& follower) { return follower.impl_->net; }
@@ -268,13 +271,15 @@ ScoredStep score_step(Follower::Impl& m, std::span<const planners::StepObservati
   }
   const torch::AutoGradMode grad_mode(keep_graph);
   const auto index = torch::tensor(slots, torch::kLong);
-  auto step = m.net->decoder(detail::angle_features(headings, elevations, m.config.angle_size), panorama,
-                             candidates, m.h_tilde.index_select(0, index), m.c.index_select(0, index),
-                             m.ctx.index_select(0, index), m.lang_mask.index_select(0, index));
+  const auto action = detail::angle_features(headings, elevations, m.config.angle_size);
+  const auto h_tilde = m.h_tilde.index_select(0, index), c = m.c.index_select(0, index);
+  const auto ctx = m.ctx.index_select(0, index), lang_mask = m.lang_mask.index_select(0, index);
+  auto step = m.net->decoder(action, panorama, candidates, h_tilde, c, ctx, lang_mask);
   m.h_tilde = m.h_tilde.index_copy(0, index, step.h_tilde);
   m.c = m.c.index_copy(0, index, step.c);
   const auto masked = step.logits.masked_fill(padding, -std::numeric_limits<float>::infinity());
-  return {index, masked, step.h, step.h_tilde, step.query, step.candidates};
+  return {index,    masked,  step.h, step.h_tilde, step.query, step.candidates, action,
+          panorama, h_tilde, c,      ctx,          lang_mask};
 }
 
 void copy_logits(const torch::Tensor& logits, std::span<const planners::StepObservation> observations,

@@ -13,6 +13,9 @@
 
 namespace avln::policy::detail {
 
+// The decoder's sizes in a follower config.
+DecoderOptions decoder_options(const FollowerConfig& c);
+
 // Encoder, decoder and the A2C critic, saved under "follower/encoder...", "follower/decoder...",
 // "follower/critic...".
 struct FollowerNetImpl : torch::nn::Module {
@@ -40,6 +43,9 @@ struct ScoredStep {
   torch::Tensor h_tilde;     // A x H the navigation state after the step
   torch::Tensor query;       // A x F candidate query: logits = candidates . query
   torch::Tensor candidates;  // A x C x F as scored (feature dropout applied in training)
+  // The step's inputs: the action (heading) features A x angle, the panorama A x 36 x F, the state
+  // before the step (h~, c: A x H), the instruction context and its mask.
+  torch::Tensor action, panorama, h_tilde_before, c_before, ctx, lang_mask;
 };
 
 struct StepRecorder {

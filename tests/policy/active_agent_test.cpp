@@ -328,6 +328,43 @@ TEST_F(ActiveAgentTest, TheSeedDecidesTheExplorer) {
   EXPECT_NE(la[0], lb[0]);
 }
 
+TEST_F(ActiveAgentTest, TheReleasedExplorerStartsAsTheFollowersDecoder) {
+  ActiveAgent agent(test::small_follower(w, 3), {.kind = ExplorerKind::released, .knowledge = 12}, 1);
+  const auto nav = first_step(agent, batch, observations);
+  Where where(observations, nav);
+  std::vector<Logits> logits;
+  agent.where(where.queries, logits);
+  for (std::size_t j = 0; j < logits.size(); ++j)
+    EXPECT_LE((logits[j] - nav[j]).cwiseAbs().maxCoeff(), 1e-6f) << "slot " << j;
+  // A direction explored after where() and one explored without it (a scripted gate) start alike.
+  const auto after_where = explore_path(agent, 0, 1, {0});
+  auto fresh = ActiveAgent(test::small_follower(w, 3), {.kind = ExplorerKind::released, .knowledge = 12}, 1);
+  first_step(fresh, batch, observations);
+  const auto without = explore_path(fresh, 0, 1, {0});
+  ASSERT_EQ(after_where.size(), without.size());
+  for (std::size_t s = 0; s < without.size(); ++s) {
+    EXPECT_EQ(after_where[s], without[s]) << "step " << s;
+    EXPECT_EQ(without[s][without[s].size() - 1], 0.0f);
+  }
+  // Its fold changes the explored direction only, and survives save/load.
+  auto folded = nav[0];
+  const std::vector<DirectionEnd> ends{{0, 1, 2}};
+  std::vector<Logits*> targets{&folded};
+  agent.fold(ends, targets);
+  EXPECT_NE(folded[1], nav[0][1]);
+  for (Eigen::Index k = 0; k < folded.size(); ++k) {
+    if (k != 1) {
+      EXPECT_EQ(folded[k], nav[0][k]) << "logit " << k;
+    }
+  }
+  const auto dir = test::temp_dir("active_released");
+  agent.save(dir / "released.pt");
+  auto loaded = ActiveAgent::load(dir / "released.pt", test::encoder(w));
+  EXPECT_EQ(loaded.explorer_config().kind, ExplorerKind::released);
+  first_step(loaded, batch, observations);
+  EXPECT_EQ(explore_path(loaded, 0, 1, {0}), without);
+}
+
 TEST(ActiveAgentCheckpoint, AFollowerCheckpointIsNotAnActiveOneAndTheReverse) {
   const auto& w = test::policy_world();
   const auto dir = test::temp_dir("active_kinds");
@@ -351,6 +388,11 @@ TEST(ActiveAgentCheckpoint, BadExplorerConfigIsAnError) {
   EXPECT_EQ(test::error_of<Error>([&] { ActiveAgent(test::small_follower(w), {.knowledge = 0}, 1); }),
             "explorer knowledge: must be positive");
   EXPECT_EQ(ExplorerConfig::from_json(kExplorer.to_json(), "x"), kExplorer);
+  const ExplorerConfig released{.kind = ExplorerKind::released, .knowledge = 5};
+  EXPECT_EQ(ExplorerConfig::from_json(released.to_json(), "x"), released);
+  EXPECT_EQ(test::error_of<Error>(
+                [] { ExplorerConfig::from_json("{\"kind\": \"mine\", \"knowledge\": 4}", "a.pt"); }),
+            "a.pt: explorer config kind: unknown 'mine' (expected paper, released)");
 }
 
 }  // namespace

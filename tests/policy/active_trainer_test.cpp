@@ -69,6 +69,18 @@ TEST(ActiveTrainer, SampleAndMixFeedbackGiveFiniteNavigationAndExplorationTerms)
   }
 }
 
+TEST(ActiveTrainer, TheReleasedExplorerTrainsToo) {
+  const auto& w = test::policy_world();
+  ActiveAgent a(test::small_follower(w), {.kind = ExplorerKind::released, .knowledge = 12}, 1);
+  ActiveTrainer t(a, w.scans, w.features(), test::episodes(w.train, 8), options(Feedback::mix));
+  for (int i = 0; i < 2; ++i) {
+    const auto l = t.step();
+    EXPECT_TRUE(std::isfinite(l.total));
+    EXPECT_GT(l.exploration_imitation, 0.0);
+    EXPECT_NE(l.exploration_a2c, 0.0);
+  }
+}
+
 TEST(ActiveTrainer, ResumeGivesTheSameLossesAndParametersAsAnUninterruptedRun) {
   const auto& w = test::policy_world();
   const auto train = test::episodes(w.train, 10);

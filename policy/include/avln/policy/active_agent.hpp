@@ -21,6 +21,12 @@
 //            navigation logits of the explored directions are rescored with the decoder's candidate
 //            query of this step, the others are left exactly as they were. A direction is updated at
 //            most once per navigation step; the updates are forgotten at the next score().
+// The released explorer (ExplorerConfig::kind = released, docs/agent.md 3.5): a second decoder, a copy
+// of the follower's at construction. where() is its step from the navigation state before this step on
+// this step's inputs with V~ (so, in evaluation mode and before any training, the navigation logits plus
+// the knowledge); explore() continues its steps from that state on each exploration viewpoint's inputs;
+// the knowledge is its h~ at the direction's last viewpoint, mapped to the residual by
+// W2 LeakyReLU_0.1(W1 h~ + b1). Under a scripted gate the where-step is made when a direction starts.
 // score() is exactly the follower's decoder step (the same logits as a Follower with these weights).
 // The attention of where and explore covers the real candidates (STOP and padding masked). The
 // explorer has no dropout; the follower's dropout applies in training mode as in Follower.
@@ -30,6 +36,8 @@
 // "explorer/<parameter>".
 #pragma once
 
+#include <array>
+#include <avln/graph/enum_names.hpp>
 #include <avln/planners/exploration.hpp>
 #include <avln/policy/follower.hpp>
 #include <cstdint>
@@ -39,8 +47,24 @@
 
 namespace avln::policy {
 
+// The paper's explorer (above) | the released code's.
+enum class ExplorerKind { paper, released };
+
+}  // namespace avln::policy
+
+template <>
+struct avln::EnumNames<avln::policy::ExplorerKind> {
+  static constexpr std::array<std::pair<avln::policy::ExplorerKind, std::string_view>, 2> table{
+      {{avln::policy::ExplorerKind::paper, "paper"}, {avln::policy::ExplorerKind::released, "released"}}};
+};
+
+namespace avln::policy {
+
 struct ExplorerConfig {
-  int knowledge = 256;  // size of the knowledge state h^kw (LSTM^kw); LSTM^ep has the follower's hidden size
+  ExplorerKind kind = ExplorerKind::paper;
+  // paper: size of the knowledge state h^kw (LSTM^ep has the follower's hidden size); released: the
+  // hidden width of the knowledge MLP.
+  int knowledge = 256;
 
   bool operator==(const ExplorerConfig&) const = default;
   // One-line JSON, and its inverse (throws policy::Error naming `source`).
