@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <avln/graph/io.hpp>
+#include <avln/planners/active_navigator.hpp>
 #include <avln/planners/error.hpp>
 #include <avln/planners/navigator.hpp>
 #include <avln/planners/teacher.hpp>
@@ -222,6 +223,37 @@ TEST_F(ActiveAgentTest, FoldChangesOnlyTheExploredDirectionsAndIsForgottenAtTheN
   follower.score(second, expected);
   agent.score(second, got);
   for (std::size_t j = 0; j < got.size(); ++j) EXPECT_EQ(got[j], expected[j]) << "slot " << j;
+}
+
+TEST_F(ActiveAgentTest, DrivenByTheActiveNavigatorItFoldsOnlyTheExploredDirections) {
+  // The whole loop: learned gate, sampled so that directions get explored, every fold checked.
+  struct Check : planners::ActiveNavigatorVisitor {
+    std::size_t folds = 0, where_calls = 0;
+    void on_where(std::span<const DirectionQuery> q, std::span<const Logits> l,
+                  std::span<const int>) override {
+      ++where_calls;
+      for (std::size_t j = 0; j < q.size(); ++j) EXPECT_EQ(l[j][l[j].size() - 1], 0.0f);
+    }
+    void on_fold(std::span<const DirectionEnd> ends, std::span<const Logits> before,
+                 std::span<const Logits> after) override {
+      for (std::size_t j = 0; j < ends.size(); ++j, ++folds)
+        for (Eigen::Index k = 0; k < before[j].size(); ++k)
+          if (k != ends[j].direction) {
+            EXPECT_EQ(after[j][k], before[j][k]) << "logit " << k;
+          }
+    }
+  } check;
+  auto agent = make_agent(w);
+  planners::ActiveOptions options;
+  options.navigation = {.choice = planners::Choice::sample, .max_steps = 6, .seed = 2};
+  options.exploration_choice = planners::Choice::sample;
+  options.exploration_seed = 5;
+  options.max_exploration_steps = 2;
+  planners::ActiveNavigator nav(w.scans, agent, agent, options, &w.features());
+  const auto runs = nav.run(test::episodes(w.train, 8), &check);
+  EXPECT_EQ(runs.size(), 8u);
+  EXPECT_GT(check.where_calls, 0u);
+  EXPECT_GT(check.folds, 3u);
 }
 
 TEST_F(ActiveAgentTest, ExplorationOutOfSequenceIsAnError) {
