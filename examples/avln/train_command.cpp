@@ -128,7 +128,7 @@ struct ActiveCliOptions {
   int knowledge = -1;  // -1: the follower's hidden size
   std::string exploration_imitation = "teacher-path";
   std::string exploration_reward = "paper";
-  std::string imitation_exploration = "teacher";
+  std::string imitation_exploration = "sample";
   double step_reward = -0.1;
   std::size_t object_min_count = 5;
   int max_steps = 35;

@@ -7,9 +7,10 @@
 //        t.save_checkpoint("run/checkpoint.pt");
 //
 // Per iteration, by navigation.feedback (teacher | sample | mix, as the follower's):
-//   teacher rollout  navigation teacher-forced, and exploration too by default (the teacher's direction,
-//                    along the teacher's path, then STOP; imitation_exploration = sample | argmax lets
-//                    the agent explore by itself); loss = navigation IL on the logits after exploration +
+//   teacher rollout  navigation teacher-forced; the exploration sampled from the agent's own logits by
+//                    default (imitation_exploration = teacher forces it too: the teacher's direction,
+//                    along the teacher's path, then STOP, which lets the knowledge update learn a
+//                    shortcut, docs/agent.md 5.8); loss = navigation IL on the logits after exploration +
 //                    exploration IL: CE(where() logits, DirectionQuery::teacher_action) and CE(explore()
 //                    logits, the viewpoint's teacher action) for the exploration steps on the teacher's
 //                    path (paper: the teacher's navigation actions t+1 .. t+S), or for every exploration
@@ -69,9 +70,10 @@ struct ActiveTrainOptions {
   int max_exploration_steps = 4;  // S >= 1 (a curriculum stage's)
   ExplorationImitation exploration_imitation = ExplorationImitation::teacher_path;
   ExplorationReward exploration_reward = ExplorationReward::paper;
-  // How the teacher rollout explores (its navigation is the teacher's): teacher-forced (the teacher's
-  // direction along its path) or by the agent's own sampled or argmax choices, imitation targets unchanged.
-  planners::Choice imitation_exploration = planners::Choice::teacher;
+  // How the teacher rollout explores (its navigation is the teacher's): by the agent's own sampled
+  // (default) or argmax choices, or teacher-forced (the teacher's direction along its path); the
+  // imitation targets are the same.
+  planners::Choice imitation_exploration = planners::Choice::sample;
   double exploration_step_reward = -0.1;  // beta (both rewards)
 
   bool operator==(const ActiveTrainOptions&) const = default;
