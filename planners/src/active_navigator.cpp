@@ -156,8 +156,8 @@ std::vector<ActiveEpisode> ActiveNavigator::run(std::span<const graph::Episode> 
 
   scorer_->begin(episodes);
   const detail::BatchGuard scorer_batch([this] { scorer_->end(); });
-  explorer_->begin(episodes);
-  const detail::BatchGuard explorer_batch([this] { explorer_->end(); });
+  explorer_->begin_exploration(episodes);
+  const detail::BatchGuard explorer_batch([this] { explorer_->end_exploration(); });
   const ObservationSource* nav_features = scorer_->needs_features() ? observations_ : nullptr;
   const ObservationSource* explore_features = explorer_->needs_features() ? observations_ : nullptr;
   const int max_s = options_.max_exploration_steps;

@@ -5,7 +5,7 @@
 
 namespace avln::planners {
 
-void LookaheadExplorer::begin(std::span<const graph::Episode> episodes) {
+void LookaheadExplorer::begin_exploration(std::span<const graph::Episode> episodes) {
   slots_ = episodes.size();
   forked_.clear();
 }

@@ -327,14 +327,14 @@ std::size_t ActiveAgent::parameter_count() const {
   return n;
 }
 
-void ActiveAgent::begin_navigation(std::span<const graph::Episode> episodes) {
+void ActiveAgent::begin(std::span<const graph::Episode> episodes) {
   auto& m = *impl_;
   detail::begin_batch(detail::FollowerAccess::state(m.follower), episodes, m.keep_graph());
   m.slots.assign(episodes.size(), {});
   if (m.recorder) m.recorder->clear();
 }
 
-void ActiveAgent::end_navigation() {
+void ActiveAgent::end() {
   impl_->follower.end();
   impl_->slots.clear();
 }

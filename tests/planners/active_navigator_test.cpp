@@ -41,8 +41,8 @@ struct ScriptedExplorer : ExplorationPolicy {
   bool stop_at_once = false;
   float boost = 0;
   int wheres = 0, explores = 0, folds = 0, begins = 0, ends = 0;
-  void begin(std::span<const graph::Episode>) override { ++begins; }
-  void end() override { ++ends; }
+  void begin_exploration(std::span<const graph::Episode>) override { ++begins; }
+  void end_exploration() override { ++ends; }
   void where(std::span<const DirectionQuery> queries, std::vector<Logits>& logits) override {
     ++wheres;
     for (const auto& q : queries) {

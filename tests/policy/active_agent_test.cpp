@@ -76,14 +76,11 @@ ActiveAgent make_agent(const test::PolicyData& w, std::uint64_t follower_seed = 
   return ActiveAgent(test::small_follower(w, follower_seed), kExplorer, seed);
 }
 
-planners::Scorer& scorer(ActiveAgent& a) { return a; }
-planners::ExplorationPolicy& explorer(ActiveAgent& a) { return a; }
-
 // The batch's first navigation step: begin, score; returns the logits.
 std::vector<Logits> first_step(ActiveAgent& agent, std::span<const graph::Episode> batch,
                                const std::vector<StepObservation>& observations) {
-  scorer(agent).begin(batch);
-  explorer(agent).begin(batch);
+  agent.begin(batch);
+  agent.begin_exploration(batch);
   std::vector<Logits> logits;
   agent.score(observations, logits);
   return logits;

@@ -133,7 +133,7 @@ class ActiveNavigator {
                   const ObservationSource* = nullptr) = delete;
 
   // Runs the episodes as one lock-step batch (errors as Navigator::run). Calls scorer.begin(),
-  // explorer.begin(), ..., explorer.end(), scorer.end().
+  // explorer.begin_exploration(), ..., explorer.end_exploration(), scorer.end().
   std::vector<ActiveEpisode> run(std::span<const graph::Episode> episodes,
                                  ActiveNavigatorVisitor* visitor = nullptr);
   std::vector<ActiveEpisode> run_all(std::span<const graph::Episode> episodes, std::size_t batch_size,

@@ -71,8 +71,9 @@ class ExplorationPolicy {
 
   // Whether exploration observations need panorama / candidate features (ObservationSource::fill).
   virtual bool needs_features() const { return false; }
-  // Opens a batch; called after the navigation scorer's begin() with the same episodes.
-  virtual void begin(std::span<const graph::Episode> /*episodes*/) {}
+  // Opens a batch; called after the navigation scorer's begin() with the same episodes. (Distinct names
+  // from Scorer::begin / end, so that one object can be both the scorer and the explorer.)
+  virtual void begin_exploration(std::span<const graph::Episode> /*episodes*/) {}
   // The learned gate: logits over the K directions plus STOP (last) for each query. Only called by the
   // learned gate; a policy used with scripted gates only may throw.
   virtual void where(std::span<const DirectionQuery> queries, std::vector<Logits>& logits) = 0;
@@ -82,7 +83,7 @@ class ExplorationPolicy {
   // is the navigation logits of ends[j]'s episode, which the policy may rewrite (same size).
   virtual void fold(std::span<const DirectionEnd> /*ends*/, std::span<Logits* const> /*navigation_logits*/) {}
   // Closes the batch (called before the scorer's end()).
-  virtual void end() {}
+  virtual void end_exploration() {}
 };
 
 // The navigation policy's own greedy look-ahead: each exploration step scores the exploration
@@ -95,7 +96,7 @@ class LookaheadExplorer final : public ExplorationPolicy {
   explicit LookaheadExplorer(Scorer& navigation) : navigation_(&navigation) {}
 
   bool needs_features() const override { return navigation_->needs_features(); }
-  void begin(std::span<const graph::Episode> episodes) override;
+  void begin_exploration(std::span<const graph::Episode> episodes) override;
   // The navigation logits with STOP ruled out: the best unexplored direction by the scorer.
   void where(std::span<const DirectionQuery> queries, std::vector<Logits>& logits) override;
   void explore(std::span<const ExplorationQuery> queries, std::vector<Logits>& logits) override;

@@ -76,31 +76,9 @@ class ActiveAgent;
 
 namespace detail {
 struct ActiveAccess;  // the training code of this layer (policy/src)
-
-// planners::Scorer and planners::ExplorationPolicy both declare begin() and end(), and the navigator
-// calls each once per batch; these two bases route the calls to distinct functions of the agent.
-class ActiveScorerFace : public planners::Scorer {
- public:
-  void begin(std::span<const graph::Episode> episodes) final { begin_navigation(episodes); }
-  void end() final { end_navigation(); }
-
- protected:
-  virtual void begin_navigation(std::span<const graph::Episode> episodes) = 0;
-  virtual void end_navigation() = 0;
-};
-
-class ActiveExplorerFace : public planners::ExplorationPolicy {
- public:
-  void begin(std::span<const graph::Episode> episodes) final { begin_exploration(episodes); }
-  void end() final { end_exploration(); }
-
- protected:
-  virtual void begin_exploration(std::span<const graph::Episode> episodes) = 0;
-  virtual void end_exploration() = 0;
-};
 }  // namespace detail
 
-class ActiveAgent final : public detail::ActiveScorerFace, public detail::ActiveExplorerFace {
+class ActiveAgent final : public planners::Scorer, public planners::ExplorationPolicy {
  public:
   // The follower's network as it is, and a new explorer whose parameters `seed` initialises (libtorch's
   // global generator is used for that and restored afterwards). Throws policy::Error for a bad config.
@@ -120,6 +98,9 @@ class ActiveAgent final : public detail::ActiveScorerFace, public detail::Active
   std::size_t parameter_count() const;
 
   bool needs_features() const override { return true; }
+  // Scorer: as Follower::begin / end (the instruction encoding of the batch).
+  void begin(std::span<const graph::Episode> episodes) override;
+  void end() override;
   // Scorer: as Follower::score (same errors); keeps the step's navigation state of each slot.
   void score(std::span<const planners::StepObservation> observations,
              std::vector<planners::Logits>& logits) override;
@@ -127,6 +108,9 @@ class ActiveAgent final : public detail::ActiveScorerFace, public detail::Active
   // planners::Scorer. Throws policy::Error while a trainer records this agent.
   void reorder(std::span<const std::size_t> parents) override;
 
+  // ExplorationPolicy: the batch's exploration state.
+  void begin_exploration(std::span<const graph::Episode> episodes) override;
+  void end_exploration() override;
   // ExplorationPolicy. Each throws policy::Error ("slot <s>") for a query of a slot that was not scored
   // at this step, a direction that is not one of its candidates or was already folded, or an
   // exploration step out of sequence.
@@ -146,11 +130,6 @@ class ActiveAgent final : public detail::ActiveScorerFace, public detail::Active
   struct Impl;
 
  private:
-  void begin_navigation(std::span<const graph::Episode> episodes) override;
-  void end_navigation() override;
-  void begin_exploration(std::span<const graph::Episode> episodes) override;
-  void end_exploration() override;
-
   friend struct detail::ActiveAccess;
   std::unique_ptr<Impl> impl_;
 };
