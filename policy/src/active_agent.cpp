@@ -275,13 +275,16 @@ ExplorerConfig ExplorerConfig::from_json(const std::string& json, const std::str
   const auto obj = avln::detail::object<Error>(avln::detail::parse_json<Error>(parser, json, source), source,
                                                "explorer config");
   ExplorerConfig c;
-  const auto kind = avln::detail::string<Error>(
-      avln::detail::field<Error>(obj, "kind", source, "explorer config"), source, "explorer config kind");
-  const auto parsed = parse_enum<ExplorerKind>(kind);
-  if (!parsed)
-    throw Error(source, "explorer config kind",
-                "unknown '" + kind + "' (expected " + enum_choices<ExplorerKind>() + ")");
-  c.kind = *parsed;
+  // Without "kind": the paper's explorer (the configs written before the released one existed).
+  if (avln::detail::has_field(obj, "kind")) {
+    const auto kind = avln::detail::string<Error>(
+        avln::detail::field<Error>(obj, "kind", source, "explorer config"), source, "explorer config kind");
+    const auto parsed = parse_enum<ExplorerKind>(kind);
+    if (!parsed)
+      throw Error(source, "explorer config kind",
+                  "unknown '" + kind + "' (expected " + enum_choices<ExplorerKind>() + ")");
+    c.kind = *parsed;
+  }
   c.knowledge = static_cast<int>(
       avln::detail::integer<Error>(avln::detail::field<Error>(obj, "knowledge", source, "explorer config"),
                                    source, "explorer config knowledge"));
