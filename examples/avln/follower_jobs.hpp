@@ -14,6 +14,7 @@ struct TrainCliOptions {
   std::string data;
   std::vector<std::string> train, val;
   std::string out;
+  std::string init;  // a follower checkpoint to start from (its sizes, vocabulary and observations)
   long long iters = 2000;
   int batch = 16;
   std::uint64_t seed = 1;

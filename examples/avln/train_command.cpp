@@ -42,6 +42,7 @@ std::string identity(const TrainCliOptions& o, const policy::FollowerConfig& c,
   w.raw(", ").key("val");
   json_list(w, o.val);
   w.raw(", ").key("variant").str(o.variant).raw(", ").key("follower").raw(c.to_json()).raw(", ");
+  if (!o.init.empty()) w.key("init").str(o.init).raw(", ");
   w.key("options").raw(t.to_json()).raw(", ").key("vocabulary_size").num(c.vocabulary.size()).raw("}\n");
   return w.take();
 }
@@ -161,26 +162,46 @@ std::vector<int> parse_curriculum(const std::string& text) {
   return out;
 }
 
+// Throws policy::Error naming `checkpoint` unless the follower's observations are those the data and
+// the training scans give (the object vocabulary of --object-min-count).
+void check_follower_observations(const policy::FollowerConfig& config, const std::string& checkpoint,
+                                 const std::filesystem::path& data, const TrainingData& d,
+                                 std::size_t object_min_count) {
+  const auto from_data =
+      policy::ObservationSpec::from_data(data / "BBox", d.scans, d.train_scans, object_min_count);
+  if (from_data.vocabulary != config.observations.vocabulary)
+    throw policy::Error(
+        checkpoint, "observations",
+        "the follower was trained on " + std::to_string(config.observations.vocabulary.size()) +
+            " object words, --data and --train give " + std::to_string(from_data.vocabulary.size()) +
+            " with --object-min-count " + std::to_string(object_min_count) + " (other observations)");
+}
+
 }  // namespace
 
 void train_follower(const TrainCliOptions& o) {
   policy::configure_process_runtime(o.threads);
   const std::filesystem::path data = o.data;
   TrainingData d(data, o.train, o.val, o.variant);
-  std::vector<const graph::Dataset*> vocab_sources;
-  for (const auto& set : d.train_sets) vocab_sources.push_back(&set);
-  auto vocabulary =
-      std::make_shared<const graph::Vocabulary>(graph::Vocabulary::build(vocab_sources, o.min_count));
-  const auto spec =
-      policy::ObservationSpec::from_data(data / "BBox", d.scans, d.train_scans, o.object_min_count);
-  const auto observations = policy::build_observations(spec, data / "BBox", d.scans);
-
   policy::FollowerConfig config;
-  config.vocabulary = vocabulary->tokens();
+  std::shared_ptr<const graph::Vocabulary> vocabulary;
+  if (!o.init.empty()) {  // the sizes, vocabulary and observations of the given follower
+    config = policy::Follower::load(o.init, {}).config();
+    vocabulary = policy::follower_vocabulary(config, o.init);
+    check_follower_observations(config, o.init, data, d, o.object_min_count);
+  } else {
+    std::vector<const graph::Dataset*> vocab_sources;
+    for (const auto& set : d.train_sets) vocab_sources.push_back(&set);
+    vocabulary =
+        std::make_shared<const graph::Vocabulary>(graph::Vocabulary::build(vocab_sources, o.min_count));
+    config.vocabulary = vocabulary->tokens();
+    config.hidden = o.hidden;
+    config.word_embedding = o.embedding;
+    config.observations =
+        policy::ObservationSpec::from_data(data / "BBox", d.scans, d.train_scans, o.object_min_count);
+  }
+  const auto observations = policy::build_observations(config.observations, data / "BBox", d.scans);
   config.feature_size = observations.features->feature_size();
-  config.hidden = o.hidden;
-  config.word_embedding = o.embedding;
-  config.observations = spec;
   policy::TrainOptions t;
   t.batch = o.batch;
   t.seed = o.seed;
@@ -190,8 +211,9 @@ void train_follower(const TrainCliOptions& o) {
   t.learning_rate = o.lr;
   t.max_steps = o.max_steps;
 
-  policy::Follower follower(config, policy::vocabulary_encoder(vocabulary, config.max_instruction_length),
-                            o.seed);
+  const auto encode = policy::vocabulary_encoder(vocabulary, config.max_instruction_length);
+  policy::Follower follower =
+      o.init.empty() ? policy::Follower(config, encode, o.seed) : policy::Follower::load(o.init, encode);
   const std::size_t train_count = d.train_episodes.size();
   policy::FollowerTrainer trainer(follower, d.scans, *observations.features, d.train_episodes, t);
   d.check_validation(*observations.features, o.val);
@@ -226,14 +248,7 @@ void train_active(const ActiveCliOptions& o) {
   const auto encode =
       policy::vocabulary_encoder(vocabulary, static_cast<std::size_t>(config.max_instruction_length));
   TrainingData d(data, o.train, o.val, o.variant);
-  const auto from_data =
-      policy::ObservationSpec::from_data(data / "BBox", d.scans, d.train_scans, o.object_min_count);
-  if (from_data.vocabulary != config.observations.vocabulary)
-    throw policy::Error(
-        o.follower, "observations",
-        "the follower was trained on " + std::to_string(config.observations.vocabulary.size()) +
-            " object words, --data and --train give " + std::to_string(from_data.vocabulary.size()) +
-            " with --object-min-count " + std::to_string(o.object_min_count) + " (other observations)");
+  check_follower_observations(config, o.follower, data, d, o.object_min_count);
   const auto observations = policy::build_observations(config.observations, data / "BBox", d.scans);
   policy::ExplorerConfig explorer;
   explorer.kind = parse_enum<policy::ExplorerKind>(o.explorer).value();  // checked by the option
@@ -316,7 +331,8 @@ void add_active_command(CLI::App& train) {
        "paper (knowledge LSTM, the default) | released (a second decoder from the follower's, and an MLP)")
       ->check(CLI::IsMember({"paper", "released"}));
   a->add_option("--knowledge", o->knowledge,
-                "paper: size of the explorer's knowledge state; released: width of its MLP (default: the follower's hidden size)")
+                "paper: size of the explorer's knowledge state; released: width of its MLP (default: the "
+                "follower's hidden size)")
       ->check(CLI::PositiveNumber);
   a->add_option("--exploration-imitation", o->exploration_imitation,
                 "teacher-path (the paper) | every-step (the released code)")
@@ -347,6 +363,9 @@ void add_train_command(CLI::App& app) {
   auto o = std::make_shared<TrainCliOptions>();
   auto* f = cmd->add_subcommand("follower", "the EnvDrop follower: imitation, A2C or their mixture");
   f->add_option("--data", o->data, "folder with connectivity/ and BBox/")->required();
+  f->add_option("--init", o->init,
+                "start from this follower checkpoint's weights (its sizes, vocabulary and observations; "
+                "--object-min-count must give the same)");
   f->add_option("--train", o->train, "R2R-format training files")->required();
   f->add_option("--val", o->val, "R2R-format validation files (the first picks the best checkpoint)");
   f->add_option("--out", o->out, "run folder")->required();

@@ -117,6 +117,27 @@ TEST(TrainCli, CorruptCheckpointIsOneLineError) {
       << r.err;
 }
 
+TEST(TrainCli, InitStartsFromAFollowerAndChecksItsObservations) {
+  const auto out = temp_dir("train_cli_init");
+  ASSERT_EQ(run_cli(train_args(out / "first", "1")).exit_code, 0);
+  const auto init = (out / "first" / "checkpoint.pt").string();
+  auto args = train_args(out / "second", "2");
+  args.insert(args.end(), {"--init", init});
+  const auto r = run_cli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("iter 2/2"), std::string::npos) << r.out;
+  // The same follower under another object vocabulary cut-off: refused, nothing written.
+  auto other = train_args(out / "third", "2");
+  *(std::find(other.begin(), other.end(), "--object-min-count") + 1) = "3";
+  other.insert(other.end(), {"--init", init});
+  const auto bad = run_cli(other);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("avln: error: " + init + ": observations: the follower was trained on"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "third" / "run.json"));
+}
+
 }  // namespace
 }  // namespace avln::test
 #endif
