@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "cli_runner.hpp"
+#include "small_follower.hpp"
 #include "small_world.hpp"
 #include "test_data.hpp"
 
@@ -13,45 +14,11 @@
 namespace avln::test {
 namespace {
 
-// A follower trained for two iterations on the small world (once per test process).
-const std::filesystem::path& follower_checkpoint() {
-  static const std::filesystem::path checkpoint = [] {
-    const auto out = temp_dir("explore_cli_follower") / "run";
-    const auto w = small_world();
-    const auto t = run_cli({"train",
-                            "follower",
-                            "--data",
-                            w.string(),
-                            "--train",
-                            (w / "R2R" / "R2R_train.json").string(),
-                            "--out",
-                            out.string(),
-                            "--iters",
-                            "2",
-                            "--batch",
-                            "4",
-                            "--hidden",
-                            "16",
-                            "--embedding",
-                            "8",
-                            "--min-count",
-                            "1",
-                            "--object-min-count",
-                            "1",
-                            "--feedback",
-                            "teacher"});
-    EXPECT_EQ(t.exit_code, 0) << t.err;
-    return out / "checkpoint.pt";
-  }();
-  return checkpoint;
-}
-
 CliResult run_explore(const std::filesystem::path& out, std::vector<std::string> extra) {
   const auto w = small_world();
-  std::vector<std::string> args{"run",        follower_checkpoint().string(),
-                                "--data",     w.string(),
-                                "--episodes", (w / "R2R" / "R2R_val_unseen.json").string(),
-                                "--out",      (out / "results.json").string()};
+  std::vector<std::string> args{
+      "run",        small_follower_checkpoint().string(),         "--data", w.string(),
+      "--episodes", (w / "R2R" / "R2R_val_unseen.json").string(), "--out",  (out / "results.json").string()};
   args.insert(args.begin() + 1, "--checkpoint");
   args.insert(args.end(), extra.begin(), extra.end());
   return run_cli(args);

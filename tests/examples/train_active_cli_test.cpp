@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "cli_runner.hpp"
+#include "small_follower.hpp"
 #include "small_world.hpp"
 #include "test_data.hpp"
 
@@ -14,38 +15,7 @@
 namespace avln::test {
 namespace {
 
-// A follower trained for two iterations (once per process).
-std::filesystem::path follower() {
-  static const std::filesystem::path file = [] {
-    const auto w = small_world();
-    const auto out = temp_dir("train_active_cli_follower");
-    const auto r = run_cli({"train",
-                            "follower",
-                            "--data",
-                            w.string(),
-                            "--train",
-                            (w / "R2R" / "R2R_train.json").string(),
-                            "--out",
-                            (out / "run").string(),
-                            "--iters",
-                            "2",
-                            "--batch",
-                            "4",
-                            "--hidden",
-                            "16",
-                            "--embedding",
-                            "8",
-                            "--min-count",
-                            "1",
-                            "--object-min-count",
-                            "1",
-                            "--feedback",
-                            "teacher"});
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return out / "run" / "checkpoint.pt";
-  }();
-  return file;
-}
+std::filesystem::path follower() { return small_follower_checkpoint(); }
 
 std::vector<std::string> active_args(const std::filesystem::path& out, const std::string& curriculum,
                                      const std::filesystem::path& from = follower()) {

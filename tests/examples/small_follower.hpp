@@ -1,0 +1,49 @@
+// A follower trained for two iterations on small_world() through `avln train follower` (hidden 16,
+// embedding 8, every word and object kept), once per test process: the checkpoint that the CLI tests of
+// `avln run` and `avln train active` start from.
+// Usage: const auto& checkpoint = avln::test::small_follower_checkpoint();
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_runner.hpp"
+#include "small_world.hpp"
+#include "test_data.hpp"
+
+namespace avln::test {
+
+inline const std::filesystem::path& small_follower_checkpoint() {
+  static const std::filesystem::path checkpoint = [] {
+    const auto w = small_world();
+    const auto out = temp_dir("small_follower") / "run";
+    const auto r = run_cli({"train",
+                            "follower",
+                            "--data",
+                            w.string(),
+                            "--train",
+                            (w / "R2R" / "R2R_train.json").string(),
+                            "--out",
+                            out.string(),
+                            "--iters",
+                            "2",
+                            "--batch",
+                            "4",
+                            "--hidden",
+                            "16",
+                            "--embedding",
+                            "8",
+                            "--min-count",
+                            "1",
+                            "--object-min-count",
+                            "1",
+                            "--feedback",
+                            "teacher"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out / "checkpoint.pt";
+  }();
+  return checkpoint;
+}
+
+}  // namespace avln::test
