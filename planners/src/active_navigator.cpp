@@ -166,20 +166,9 @@ std::vector<ActiveEpisode> ActiveNavigator::run(std::span<const graph::Episode> 
   std::vector<Logits> logits;
   std::vector<int> actions;
   for (int step = 0;; ++step) {
-    observations.clear();
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      auto& run = runs[i];
-      if (!run.nav.running) continue;
-      if (step == options_.navigation.max_steps) {
-        run.nav.running = false;
-        if (visitor) visitor->on_end(i, run.nav.state, false);
-        continue;
-      }
-      run.nav.candidates =
-          graph::panorama_candidates(*run.nav.scan, run.nav.state.viewpoint, run.nav.state.view_index);
-      observations.push_back(
-          detail::observe(run.nav, run.nav.state, run.nav.candidates, i, episodes[i], nav_features));
-    }
+    detail::observe_step(
+        runs.size(), [&runs](std::size_t i) -> detail::NavigationEpisode& { return runs[i].nav; }, step,
+        options_.navigation.max_steps, episodes, nav_features, visitor, observations);
     if (observations.empty()) break;
 
     logits.clear();

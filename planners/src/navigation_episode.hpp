@@ -39,6 +39,27 @@ StepObservation observe(const NavigationEpisode& run, const graph::SimState& sta
                         const std::vector<graph::Candidate>& candidates, std::size_t slot,
                         const graph::Episode& episode, const ObservationSource* features);
 
+// Fills `observations` for one lock-step step: each running episode (episode_of(i) for the slots
+// 0 .. count - 1) observed at its navigation viewpoint, its candidates refreshed; an episode at the
+// step limit ends instead (visitor->on_end(slot, state, false)). Empty when every episode has ended.
+template <class EpisodeOf>
+void observe_step(std::size_t count, EpisodeOf episode_of, int step, int max_steps,
+                  std::span<const graph::Episode> episodes, const ObservationSource* features,
+                  NavigatorVisitor* visitor, std::vector<StepObservation>& observations) {
+  observations.clear();
+  for (std::size_t i = 0; i < count; ++i) {
+    NavigationEpisode& run = episode_of(i);
+    if (!run.running) continue;
+    if (step == max_steps) {
+      run.running = false;
+      if (visitor) visitor->on_end(i, run.state, false);
+      continue;
+    }
+    run.candidates = graph::panorama_candidates(*run.scan, run.state.viewpoint, run.state.view_index);
+    observations.push_back(observe(run, run.state, run.candidates, i, episodes[i], features));
+  }
+}
+
 // Throws planners::Error (item: the episode and `stage`) unless `who` returned one logit vector per
 // observation, each of K + 1 entries.
 void check_logits(std::span<const StepObservation> observations, std::span<const Logits> logits,

@@ -155,18 +155,9 @@ std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode>
   std::vector<Logits> logits;
   std::vector<int> actions;
   for (int step = 0;; ++step) {
-    observations.clear();
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      auto& run = runs[i];
-      if (!run.running) continue;
-      if (step == options_.max_steps) {
-        run.running = false;
-        if (visitor) visitor->on_end(i, run.state, false);
-        continue;
-      }
-      run.candidates = graph::panorama_candidates(*run.scan, run.state.viewpoint, run.state.view_index);
-      observations.push_back(detail::observe(run, run.state, run.candidates, i, episodes[i], features));
-    }
+    detail::observe_step(
+        runs.size(), [&runs](std::size_t i) -> detail::NavigationEpisode& { return runs[i]; }, step,
+        options_.max_steps, episodes, features, visitor, observations);
     if (observations.empty()) break;
 
     logits.clear();
