@@ -9,6 +9,7 @@
 #include "active_internal.hpp"
 #include "checkpoint.hpp"
 #include "losses.hpp"
+#include "training_mode_scope.hpp"
 #include "training_progress.hpp"
 
 namespace avln::policy {
@@ -268,12 +269,7 @@ std::vector<graph::EpisodeResult> run_active(ActiveAgent& agent, const graph::Sc
                                              const planners::ObservationSource& observations,
                                              std::span<const graph::Episode> episodes, std::size_t batch,
                                              int max_steps, int max_exploration_steps) {
-  struct EvaluationMode {
-    ActiveAgent& agent;
-    bool was_training;
-    ~EvaluationMode() { agent.set_training(was_training); }
-  } mode{agent, agent.training()};
-  agent.set_training(false);
+  const detail::TrainingModeScope evaluation(agent, false);
   planners::ActiveOptions options;
   options.navigation = {.choice = planners::Choice::argmax, .max_steps = max_steps};
   options.max_exploration_steps = max_exploration_steps;

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "training_mode_scope.hpp"
+
 namespace avln::policy {
 namespace {
 
@@ -81,12 +83,7 @@ std::vector<graph::EpisodeResult> run_follower(Follower& follower, const graph::
                                                const planners::ObservationSource& observations,
                                                std::span<const graph::Episode> episodes, std::size_t batch,
                                                int max_steps) {
-  struct EvaluationMode {
-    Follower& follower;
-    bool was_training;
-    ~EvaluationMode() { follower.set_training(was_training); }
-  } mode{follower, follower.training()};
-  follower.set_training(false);
+  const detail::TrainingModeScope evaluation(follower, false);
   planners::Navigator nav(scans, follower, {.choice = planners::Choice::argmax, .max_steps = max_steps},
                           &observations);
   return nav.run_all(episodes, batch);
