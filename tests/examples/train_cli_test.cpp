@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "cli_runner.hpp"
+#include "small_follower.hpp"
 #include "small_world.hpp"
 #include "test_data.hpp"
 
@@ -13,41 +14,9 @@
 namespace avln::test {
 namespace {
 
-std::vector<std::string> train_args(const std::filesystem::path& out, const std::string& seed,
-                                    const std::filesystem::path& w = small_world()) {
-  return {"train",
-          "follower",
-          "--data",
-          w.string(),
-          "--train",
-          (w / "R2R" / "R2R_train.json").string(),
-          "--val",
-          (w / "R2R" / "R2R_val_unseen.json").string(),
-          "--out",
-          out.string(),
-          "--iters",
-          "2",
-          "--val-every",
-          "2",
-          "--batch",
-          "4",
-          "--hidden",
-          "16",
-          "--embedding",
-          "8",
-          "--min-count",
-          "1",
-          "--object-min-count",
-          "1",
-          "--seed",
-          seed,
-          "--feedback",
-          "teacher"};
-}
-
 TEST(TrainCli, TrainsThenRunsTheBestCheckpoint) {
   const auto out = temp_dir("train_cli_run");
-  const auto t = run_cli(train_args(out / "run", "1"));
+  const auto t = run_cli(small_follower_args(out / "run", "1"));
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.out.find("iter 2/2"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find("R2R_val_unseen SR"), std::string::npos) << t.out;
@@ -65,9 +34,9 @@ TEST(TrainCli, RunScoresOneInstructionPerPathUnderEnvDropRules) {
   const auto w = small_world(1);
   const auto out = temp_dir("train_cli_one_instruction");
   // Training validates under the rules the validation file fits (--variant auto, the default) ...
-  ASSERT_EQ(run_cli(train_args(out / "run", "1", w)).exit_code, 0);
+  ASSERT_EQ(run_cli(small_follower_args(out / "run", "1", w)).exit_code, 0);
   // ... and refuses MP's rules for it before training.
-  auto mp_args = train_args(out / "mp-run", "1", w);
+  auto mp_args = small_follower_args(out / "mp-run", "1", w);
   mp_args.insert(mp_args.end(), {"--variant", "mp"});
   const auto mp_train = run_cli(mp_args);
   EXPECT_EQ(mp_train.exit_code, 1);
@@ -97,8 +66,8 @@ TEST(TrainCli, RunScoresOneInstructionPerPathUnderEnvDropRules) {
 
 TEST(TrainCli, AFolderHoldingAnotherRunIsRefused) {
   const auto out = temp_dir("train_cli_other") / "run";
-  ASSERT_EQ(run_cli(train_args(out, "1")).exit_code, 0);
-  const auto r = run_cli(train_args(out, "2"));
+  ASSERT_EQ(run_cli(small_follower_args(out, "1")).exit_code, 0);
+  const auto r = run_cli(small_follower_args(out, "2"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("avln: error: " + out.string() + ": run.json: the folder holds another run"),
             std::string::npos)
@@ -119,15 +88,15 @@ TEST(TrainCli, CorruptCheckpointIsOneLineError) {
 
 TEST(TrainCli, InitStartsFromAFollowerAndChecksItsObservations) {
   const auto out = temp_dir("train_cli_init");
-  ASSERT_EQ(run_cli(train_args(out / "first", "1")).exit_code, 0);
+  ASSERT_EQ(run_cli(small_follower_args(out / "first", "1")).exit_code, 0);
   const auto init = (out / "first" / "checkpoint.pt").string();
-  auto args = train_args(out / "second", "2");
+  auto args = small_follower_args(out / "second", "2");
   args.insert(args.end(), {"--init", init});
   const auto r = run_cli(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("iter 2/2"), std::string::npos) << r.out;
   // The same follower under another object vocabulary cut-off: refused, nothing written.
-  auto other = train_args(out / "third", "2");
+  auto other = small_follower_args(out / "third", "2");
   *(std::find(other.begin(), other.end(), "--object-min-count") + 1) = "3";
   other.insert(other.end(), {"--init", init});
   const auto bad = run_cli(other);
