@@ -129,23 +129,30 @@ void BM_RolloutShape(benchmark::State& state) {
 }
 
 // The active agent (follower + the paper's explorer) trained by imitation with exploration length S
-// (range 0): the peer is tests/bench/python/active_reference.py --explore S.
-void BM_TrainActiveTeacher(benchmark::State& state) {
+// (range 0). `exploration` is how the imitation rollout explores: teacher-forced along the teacher's
+// path (the loop of the peer, tests/bench/python/active_reference.py --explore S), or sampled from the
+// agent's own logits (avln train active's default: more and longer explorations per step).
+void train_active_bench(benchmark::State& state, planners::Choice exploration) {
   policy::configure_process_runtime(1);
   const auto& w = world();
   policy::ActiveAgent agent(w.follower(), {}, 1);
   policy::ActiveTrainer t(
       agent, *w.scans, w.features, w.train->episodes(),
       {.navigation = {.batch = kBatch, .feedback = policy::Feedback::teacher, .learning_rate = 1e-4},
-       .max_exploration_steps = static_cast<int>(state.range(0))});
+       .max_exploration_steps = static_cast<int>(state.range(0)),
+       .imitation_exploration = exploration});
   t.step();  // warm-up
   for (auto _ : state) benchmark::DoNotOptimize(t.step());
   state.counters["it/s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+void BM_TrainActiveTeacher(benchmark::State& state) { train_active_bench(state, planners::Choice::teacher); }
+void BM_TrainActiveSampled(benchmark::State& state) { train_active_bench(state, planners::Choice::sample); }
+
 BENCHMARK(BM_TrainTeacher)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_TrainActiveTeacher)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->MinTime(5);
+BENCHMARK(BM_TrainActiveSampled)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_TrainMix)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_Inference)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_RolloutShape)->Unit(benchmark::kMillisecond)->Iterations(1);
