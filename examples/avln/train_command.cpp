@@ -197,8 +197,12 @@ void train_follower(const TrainCliOptions& o) {
     config.vocabulary = vocabulary->tokens();
     config.hidden = o.hidden;
     config.word_embedding = o.embedding;
+    config.feature_dropout = o.feature_dropout;
+    config.environment_dropout = o.environment_dropout;
     config.observations =
         policy::ObservationSpec::from_data(data / "BBox", d.scans, d.train_scans, o.object_min_count);
+    config.observations.view_encoding = parse_enum<policy::ViewEncoding>(o.view_encoding).value();
+    config.observations.graph_features = o.graph_features;
   }
   const auto observations = policy::build_observations(config.observations, data / "BBox", d.scans);
   config.feature_size = observations.features->feature_size();
@@ -218,10 +222,11 @@ void train_follower(const TrainCliOptions& o) {
   policy::FollowerTrainer trainer(follower, d.scans, *observations.features, d.train_episodes, t);
   d.check_validation(*observations.features, o.val);
   std::printf(
-      "follower: %zu parameters, vocabulary %zu, features %d (%zu object words + 128 angle), %zu training "
-      "episodes, %d thread(s)\n",
+      "follower: %zu parameters, vocabulary %zu, features %d (%zu object words as %s + %d angle + %d graph), "
+      "%zu training episodes, %d thread(s)\n",
       follower.parameter_count(), vocabulary->size(), config.feature_size, observations.objects->dim(),
-      train_count, o.threads);
+      std::string(enum_name(config.observations.view_encoding)).c_str(), config.angle_size,
+      config.observations.graph_size(), train_count, o.threads);
   const auto summary = policy::run_training(trainer, d.validation, d.validator(),
                                             {.dir = o.out,
                                              .iterations = o.iters,
@@ -385,6 +390,17 @@ void add_train_command(CLI::App& app) {
   f->add_option("--embedding", o->embedding, "word embedding size");
   f->add_option("--min-count", o->min_count, "instruction vocabulary cut-off");
   f->add_option("--object-min-count", o->object_min_count, "object vocabulary cut-off (training scans)");
+  f->add_option(
+       "--view-encoding", o->view_encoding,
+       "bag (object-word columns as they are) | tied_words (the instruction embeddings of the words)")
+      ->check(CLI::IsMember({"bag", "tied_words"}));
+  f->add_flag("--graph-features", o->graph_features,
+              "give each candidate its step length, height change, onward neighbours and visited flag");
+  f->add_option("--feature-dropout", o->feature_dropout, "dropout of the view vectors' visual columns")
+      ->check(CLI::Range(0.0, 0.99));
+  f->add_option("--env-dropout", o->environment_dropout,
+                "environmental dropout of the object words: one mask per building and batch")
+      ->check(CLI::Range(0.0, 0.99));
   f->add_option("--max-steps", o->max_steps, "moves per episode");
   f->add_option(
        "--variant", o->variant,

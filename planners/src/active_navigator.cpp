@@ -24,7 +24,6 @@ struct Exploration {
 struct ActiveRun {
   detail::NavigationEpisode nav;
   ExplorationPlan plan;
-  Walk navigation_path;
   std::vector<NavigationStepRecord> records;
   bool stopped = false;
   // This navigation step.
@@ -147,10 +146,8 @@ std::vector<ActiveEpisode> ActiveNavigator::run(std::span<const graph::Episode> 
   std::vector<ActiveRun> runs;
   runs.reserve(episodes.size());
   for (const auto& episode : episodes) {
-    ActiveRun run{
-        detail::start_episode(*scans_, episode, teacher_needed), {}, {}, {}, false, {}, {}, false, {}};
+    ActiveRun run{detail::start_episode(*scans_, episode, teacher_needed), {}, {}, false, {}, {}, false, {}};
     run.plan.start = run.nav.state.viewpoint;
-    run.navigation_path.push_back(run.nav.state.viewpoint);
     runs.push_back(std::move(run));
   }
 
@@ -391,11 +388,8 @@ std::vector<ActiveEpisode> ActiveNavigator::run(std::span<const graph::Episode> 
         if (visitor) visitor->on_end(slot, run.nav.state, true);
         continue;
       }
-      const graph::SimState from = run.nav.state;
-      run.nav.state = move_to_candidate(run.nav.motion, run.nav.state, run.nav.candidates[actions[j]],
-                                        run.nav.trajectory);
+      const graph::SimState from = detail::move_episode(run.nav, run.nav.candidates[actions[j]]);
       run.plan.steps.back().next = run.nav.state.viewpoint;
-      run.navigation_path.push_back(run.nav.state.viewpoint);
       if (visitor) visitor->on_move(slot, from, run.nav.state);
     }
   }
@@ -409,13 +403,13 @@ std::vector<ActiveEpisode> ActiveNavigator::run(std::span<const graph::Episode> 
       run.plan.steps.back().explorations.clear();
     const bool explored = std::any_of(run.plan.steps.begin(), run.plan.steps.end(),
                                       [](const NavigationStep& s) { return !s.explorations.empty(); });
-    episode.walk = explored ? mover_walk(options_.mover, *run.nav.scan, run.plan) : run.navigation_path;
+    episode.walk = explored ? mover_walk(options_.mover, *run.nav.scan, run.plan) : run.nav.path;
     episode.result.instr_id = episodes[i].instr_id;
     episode.result.trajectory =
         explored ? walk_trajectory(run.nav.motion, *run.nav.paths, episode.walk, episodes[i].heading)
                  : std::move(run.nav.trajectory);
     episode.plan = std::move(run.plan);
-    episode.navigation_path = std::move(run.navigation_path);
+    episode.navigation_path = std::move(run.nav.path);
     episode.steps = std::move(run.records);
     episode.stopped = run.stopped;
     out.push_back(std::move(episode));

@@ -21,7 +21,8 @@ struct NavigationEpisode {
   graph::DiscreteMotion motion;
   graph::VertexId goal = graph::kNoVertex;
   graph::SimState state;
-  graph::Trajectory trajectory;  // EnvDrop primitives, start entry first
+  graph::Trajectory trajectory;       // EnvDrop primitives, start entry first
+  std::vector<graph::VertexId> path;  // the navigation viewpoints so far, start first
   std::vector<graph::Candidate> candidates;
   bool running = true;
 };
@@ -32,9 +33,14 @@ std::string episode_item(const graph::Episode& episode);
 // at the start. Throws planners::Error as Navigator::run documents.
 NavigationEpisode start_episode(const graph::ScanSet& scans, const graph::Episode& episode, bool needs_goal);
 
+// Moves the agent to `target` (one of its current candidates): the primitives go to the trajectory,
+// the viewpoint reached to the path. Returns the state before the move.
+graph::SimState move_episode(NavigationEpisode& run, const graph::Candidate& target);
+
 // What the agent observes in `state` of `episode`'s scan: the candidates are panorama_candidates for
 // the state's view (written to `candidates`, which the observation points to), the teacher's action
-// and the distance toward `goal`, and the features when `features` is not null.
+// and the distance toward `goal`, the episode's path as the visited viewpoints, and the features when
+// `features` is not null.
 StepObservation observe(const NavigationEpisode& run, const graph::SimState& state,
                         const std::vector<graph::Candidate>& candidates, std::size_t slot,
                         const graph::Episode& episode, const ObservationSource* features);

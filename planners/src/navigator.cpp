@@ -21,7 +21,7 @@ NavigationEpisode start_episode(const graph::ScanSet& scans, const graph::Episod
   const auto start = scan.find(episode.start());
   if (!start) throw Error(scan.name(), episode_item(episode), "unknown start viewpoint " + episode.start());
   NavigationEpisode run{
-      &scan, &scans.paths(episode.scan), graph::DiscreteMotion(scan), graph::kNoVertex, {}, {}, {}, true};
+      &scan, &scans.paths(episode.scan), graph::DiscreteMotion(scan), graph::kNoVertex, {}, {}, {}, {}, true};
   if (episode.has_goal()) {
     const auto goal = scan.find(episode.goal());
     if (!goal) throw Error(scan.name(), episode_item(episode), "unknown goal viewpoint " + episode.goal());
@@ -31,7 +31,15 @@ NavigationEpisode start_episode(const graph::ScanSet& scans, const graph::Episod
   }
   run.state = run.motion.new_episode(*start, episode.heading, 0.0);
   run.trajectory.push_back(trajectory_entry(scan, run.state));
+  run.path.push_back(*start);
   return run;
+}
+
+graph::SimState move_episode(NavigationEpisode& run, const graph::Candidate& target) {
+  const graph::SimState from = run.state;
+  run.state = move_to_candidate(run.motion, run.state, target, run.trajectory);
+  run.path.push_back(run.state.viewpoint);
+  return from;
 }
 
 StepObservation observe(const NavigationEpisode& run, const graph::SimState& state,
@@ -46,6 +54,7 @@ StepObservation observe(const NavigationEpisode& run, const graph::SimState& sta
   obs.elevation = state.elevation;
   obs.view_index = state.view_index;
   obs.candidates = &candidates;
+  obs.visited = &run.path;
   if (run.goal != graph::kNoVertex) {
     obs.teacher_action = static_cast<int>(
         Teacher(*run.scan, *run.paths).candidate_index(candidates, state.viewpoint, run.goal));
@@ -175,8 +184,7 @@ std::vector<graph::EpisodeResult> Navigator::run(std::span<const graph::Episode>
         if (visitor) visitor->on_end(observations[j].slot, run.state, true);
         continue;
       }
-      const graph::SimState from = run.state;
-      run.state = move_to_candidate(run.motion, run.state, run.candidates[actions[j]], run.trajectory);
+      const graph::SimState from = detail::move_episode(run, run.candidates[actions[j]]);
       if (visitor) visitor->on_move(observations[j].slot, from, run.state);
     }
   }

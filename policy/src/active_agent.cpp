@@ -295,6 +295,12 @@ ActiveAgent::ActiveAgent(Follower follower, ExplorerConfig explorer, std::uint64
     : impl_(std::make_unique<Impl>(Impl{std::move(follower), explorer, nullptr, nullptr, {}})) {
   check_config(explorer);
   const auto& f = impl_->follower.config();
+  // The explorer reads raw feature rows as its own; other view encodings are not wired into it yet.
+  if (f.observations.view_encoding != ViewEncoding::bag || f.observations.graph_features)
+    throw Error("", "follower observations",
+                "the active agent needs the bag view encoding without graph features (this follower has " +
+                    std::string(enum_name(f.observations.view_encoding)) +
+                    (f.observations.graph_features ? " with graph features)" : ")"));
   impl_->net = detail::with_seeded_global_generator(seed, [&] { return detail::ExplorerNet(f, explorer); });
   if (explorer.kind == ExplorerKind::released) {  // the released explorer starts as the follower's decoder
     const torch::NoGradGuard no_grad;

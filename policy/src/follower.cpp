@@ -17,6 +17,7 @@ FollowerNetImpl::FollowerNetImpl(const FollowerConfig& c) {
                                            .word_embedding = c.word_embedding,
                                            .hidden = c.hidden,
                                            .dropout = c.dropout}));
+  views = register_module("views", ViewEncoder(c.observations, c.vocabulary, c.word_embedding));
   decoder = register_module("decoder", AttentionDecoder(decoder_options(c)));
   critic = register_module(
       "critic", torch::nn::Sequential(torch::nn::Linear(c.hidden, c.hidden), torch::nn::ReLU(),
@@ -24,8 +25,12 @@ FollowerNetImpl::FollowerNetImpl(const FollowerConfig& c) {
 }
 
 DecoderOptions decoder_options(const FollowerConfig& c) {
-  return {.feature_size = c.feature_size,
+  const auto& spec = c.observations;
+  const int visual = spec.view_encoding == ViewEncoding::tied_words ? c.word_embedding
+                                                                    : static_cast<int>(spec.visual_size());
+  return {.feature_size = visual + c.angle_size + spec.graph_size(),
           .angle_size = c.angle_size,
+          .extra_size = spec.graph_size(),
           .action_embedding = c.action_embedding,
           .hidden = c.hidden,
           .dropout = c.dropout,
@@ -58,10 +63,6 @@ namespace {
 
 constexpr const char* kKind = "follower";
 
-std::size_t visual_size(const ObservationSpec& s) {
-  return s.hash_dims > 0 ? s.hash_dims : s.vocabulary.size();
-}
-
 void check_config(const FollowerConfig& c, const std::string& source = "") {
   auto bad = [&source](const std::string& item, const std::string& message) {
     throw Error(source, "follower " + item, message);
@@ -73,15 +74,16 @@ void check_config(const FollowerConfig& c, const std::string& source = "") {
   if (c.observations.angle_size != c.angle_size)
     bad("observations", "angle size " + std::to_string(c.observations.angle_size) +
                             " differs from angle_size " + std::to_string(c.angle_size));
-  if (visual_size(c.observations) + static_cast<std::size_t>(c.angle_size) !=
-      static_cast<std::size_t>(c.feature_size))
-    bad("observations", "give " + std::to_string(visual_size(c.observations)) + " visual + " +
-                            std::to_string(c.angle_size) + " angle columns, not feature_size " +
-                            std::to_string(c.feature_size));
+  if (c.observations.feature_size() != c.feature_size)
+    bad("observations", "give " + std::to_string(c.observations.visual_size()) + " visual + " +
+                            std::to_string(c.angle_size) + " angle + " +
+                            std::to_string(c.observations.graph_size()) +
+                            " graph columns, not feature_size " + std::to_string(c.feature_size));
   if (c.hidden < 2 || c.hidden % 2 != 0) bad("hidden", "must be a positive even number");
   if (c.word_embedding < 1 || c.action_embedding < 1) bad("embedding", "sizes must be positive");
   if (c.max_instruction_length < 3) bad("max_instruction_length", "must be at least 3");
-  if (!(c.dropout >= 0 && c.dropout < 1) || !(c.feature_dropout >= 0 && c.feature_dropout < 1))
+  if (!(c.dropout >= 0 && c.dropout < 1) || !(c.feature_dropout >= 0 && c.feature_dropout < 1) ||
+      !(c.environment_dropout >= 0 && c.environment_dropout < 1))
     bad("dropout", "probabilities must be in [0, 1)");
 }
 
@@ -98,6 +100,7 @@ std::string FollowerConfig::to_json() const {
   w.key("word_embedding").num(word_embedding).raw(",").key("hidden").num(hidden).raw(",");
   w.key("action_embedding").num(action_embedding).raw(",").key("dropout").num(dropout).raw(",");
   w.key("feature_dropout").num(feature_dropout).raw(",");
+  w.key("environment_dropout").num(environment_dropout).raw(",");
   w.key("max_instruction_length").num(max_instruction_length);
   w.raw("}");
   return w.take();
@@ -126,6 +129,8 @@ FollowerConfig FollowerConfig::from_json(const std::string& json, std::vector<st
   c.action_embedding = integer("action_embedding");
   c.dropout = number("dropout");
   c.feature_dropout = number("feature_dropout");
+  if (avln::detail::has_field(obj, "environment_dropout"))
+    c.environment_dropout = number("environment_dropout");
   c.max_instruction_length = integer("max_instruction_length");
   return c;
 }
@@ -184,6 +189,28 @@ void Follower::end() {
   auto& m = *impl_;
   m.ctx = m.lang_mask = m.h_tilde = m.c = torch::Tensor();
   m.instr_ids.clear();
+  m.environment_masks.clear();
+}
+
+planners::FeatureMatrix Follower::encode_views(const planners::FeatureMatrix& rows) const {
+  auto& m = *impl_;
+  if (rows.cols() != m.config.feature_size)
+    throw Error("", "feature rows",
+                std::to_string(rows.cols()) + " columns, the follower expects " +
+                    std::to_string(m.config.feature_size));
+  const torch::NoGradGuard no_grad;
+  const auto in = torch::from_blob(const_cast<float*>(rows.data()), {rows.rows(), rows.cols()}).clone();
+  const auto out = m.net->views(in, m.net->encoder->embedding->weight).contiguous();
+  return Eigen::Map<const planners::FeatureMatrix>(out.data_ptr<float>(), out.size(0), out.size(1));
+}
+
+std::vector<float> Follower::token_embedding(std::int64_t token) const {
+  const auto& weight = impl_->net->encoder->embedding->weight;
+  if (token < 0 || token >= weight.size(0))
+    throw Error("", "token " + std::to_string(token),
+                "outside the follower's vocabulary of " + std::to_string(weight.size(0)) + " tokens");
+  const auto row = weight[token].detach().contiguous();
+  return {row.data_ptr<float>(), row.data_ptr<float>() + row.numel()};
 }
 
 void Follower::save(const std::filesystem::path& file) const {
@@ -231,6 +258,13 @@ void begin_batch(Follower::Impl& m, std::span<const graph::Episode> episodes, bo
   const torch::AutoGradMode grad_mode(keep_graph);
   std::tie(m.ctx, m.h_tilde, m.c) = m.net->encoder(tokens, torch::tensor(lengths, torch::kLong));
   m.lang_mask = tokens.eq(0);
+  m.environment_masks.clear();
+  if (m.net->is_training() && m.config.environment_dropout > 0) {
+    std::vector<std::string> scans;
+    for (const auto& episode : episodes) scans.push_back(episode.scan);
+    m.environment_masks = environment_masks(
+        scans, static_cast<std::int64_t>(m.config.observations.visual_size()), m.config.environment_dropout);
+  }
 }
 
 ScoredStep score_step(Follower::Impl& m, std::span<const planners::StepObservation> observations,
@@ -269,7 +303,22 @@ ScoredStep score_step(Follower::Impl& m, std::span<const planners::StepObservati
                 sizeof(float) * (obs.stop_action() + 1) * f);
     for (std::int64_t k = obs.stop_action() + 1; k < width; ++k) pad[j][k] = true;
   }
+  if (!m.environment_masks.empty()) {
+    std::vector<torch::Tensor> masks;
+    for (const auto& obs : observations) {
+      const auto it = m.environment_masks.find(obs.scan->name());
+      if (it == m.environment_masks.end())
+        throw Error("", item_of(obs.episode), "scan " + obs.scan->name() + " is not one of the batch's");
+      masks.push_back(it->second);
+    }
+    const auto stacked = torch::stack(masks);
+    panorama = apply_environment_masks(panorama, stacked);
+    candidates = apply_environment_masks(candidates, stacked);
+  }
   const torch::AutoGradMode grad_mode(keep_graph);
+  const auto& words = m.net->encoder->embedding->weight;
+  panorama = m.net->views(panorama, words);
+  candidates = m.net->views(candidates, words);
   const auto index = torch::tensor(slots, torch::kLong);
   const auto action = detail::angle_features(headings, elevations, m.config.angle_size);
   const auto h_tilde = m.h_tilde.index_select(0, index), c = m.c.index_select(0, index);

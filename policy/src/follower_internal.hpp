@@ -10,17 +10,19 @@
 #include <vector>
 
 #include "torch_modules.hpp"
+#include "view_encoding.hpp"
 
 namespace avln::policy::detail {
 
 // The decoder's sizes in a follower config.
 DecoderOptions decoder_options(const FollowerConfig& c);
 
-// Encoder, decoder and the A2C critic, saved under "follower/encoder...", "follower/decoder...",
-// "follower/critic...".
+// Encoder, view encoder, decoder and the A2C critic, saved under "follower/encoder...",
+// "follower/views..." (tied_words only), "follower/decoder...", "follower/critic...".
 struct FollowerNetImpl : torch::nn::Module {
   explicit FollowerNetImpl(const FollowerConfig& c);
   InstructionEncoderModule encoder{nullptr};
+  ViewEncoder views{nullptr};
   AttentionDecoder decoder{nullptr};
   torch::nn::Sequential critic{nullptr};
   // Critic value of h (A x H) -> A.
@@ -43,7 +45,8 @@ struct ScoredStep {
   torch::Tensor h_tilde;     // A x H the navigation state after the step
   torch::Tensor query;       // A x F candidate query: logits = candidates . query
   torch::Tensor candidates;  // A x C x F as scored (feature dropout applied in training)
-  // The step's inputs: the action (heading) features A x angle, the panorama A x 36 x F, the state
+  // The step's inputs: the action (heading) features A x angle, the panorama A x 36 x F (as the view
+  // encoder gives it), the state
   // before the step (h~, c: A x H), the instruction context and its mask.
   torch::Tensor action, panorama, h_tilde_before, c_before, ctx, lang_mask;
 };
@@ -108,6 +111,7 @@ struct Follower::Impl {
   // Batch state, one row per slot.
   torch::Tensor ctx, lang_mask, h_tilde, c;
   std::vector<std::string> instr_ids;
+  std::map<std::string, torch::Tensor> environment_masks;  // per scan; training with environment_dropout
 };
 
 }  // namespace avln::policy

@@ -14,8 +14,9 @@ E parse_name(const std::string& text, const std::string& source, const std::stri
   throw Error(source, item, "unknown '" + text + "' (expected " + enum_choices<E>() + ")");
 }
 
-const std::set<std::string_view> kFields{"kind",          "weight",     "normalisation", "hash_dims",
-                                         "allow_missing", "angle_size", "vocabulary"};
+const std::set<std::string_view> kFields{"kind",       "weight",        "normalisation",
+                                         "hash_dims",  "allow_missing", "angle_size",
+                                         "vocabulary", "view_encoding", "graph_features"};
 
 }  // namespace
 
@@ -26,7 +27,8 @@ std::string ObservationSpec::to_json() const {
   w.key("hash_dims").num(hash_dims).raw(", ").key("allow_missing").raw(allow_missing ? "true" : "false");
   w.raw(", ").key("angle_size").num(angle_size).raw(", ").key("vocabulary").raw("[");
   for (std::size_t i = 0; i < vocabulary.size(); ++i) (i ? w.raw(", ") : w).str(vocabulary[i]);
-  w.raw("]}");
+  w.raw("], ").key("view_encoding").str(enum_name(view_encoding)).raw(", ").key("graph_features");
+  w.raw(graph_features ? "true}" : "false}");
   return w.take();
 }
 
@@ -59,6 +61,14 @@ ObservationSpec ObservationSpec::from_json(const std::string& json, const std::s
     s.vocabulary.push_back(avln::detail::string<Error>(word, source, item("vocabulary")));
   if (s.vocabulary.empty() == (s.hash_dims == 0))
     throw Error(source, item("vocabulary"), "give either a vocabulary or hash_dims > 0");
+  if (avln::detail::has_field(obj, "view_encoding"))
+    s.view_encoding = parse_name<ViewEncoding>(
+        avln::detail::string<Error>(field("view_encoding"), source, item("view_encoding")), source,
+        item("view_encoding"));
+  if (s.view_encoding == ViewEncoding::tied_words && s.hash_dims > 0)
+    throw Error(source, item("view_encoding"), "tied_words needs a vocabulary, not hash_dims");
+  if (avln::detail::has_field(obj, "graph_features"))
+    s.graph_features = avln::detail::boolean<Error>(field("graph_features"), source, item("graph_features"));
   return s;
 }
 
@@ -78,6 +88,8 @@ ObservationSpec ObservationSpec::from_data(const std::filesystem::path& bbox, co
   return s;
 }
 
+int ObservationSpec::graph_size() const { return graph_features ? planners::kGraphFeatureSize : 0; }
+
 graph::ObjectEncoding ObservationSpec::encoding() const {
   graph::ObjectEncoding e;
   e.weight = weight;
@@ -93,7 +105,8 @@ BuiltObservations build_observations(const ObservationSpec& spec, const std::fil
   BuiltObservations out;
   out.objects = std::make_unique<graph::ObjectObservations>(
       graph::ObjectObservations::load(bbox, scans, spec.encoding()));
-  out.features = std::make_unique<planners::ObservationFeatures>(*out.objects, spec.angle_size);
+  out.features =
+      std::make_unique<planners::ObservationFeatures>(*out.objects, spec.angle_size, spec.graph_features);
   return out;
 }
 

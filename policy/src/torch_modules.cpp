@@ -53,7 +53,7 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> InstructionEncoderModule
 }
 
 AttentionDecoderImpl::AttentionDecoderImpl(const DecoderOptions& o)
-    : visual_size(o.feature_size - o.angle_size), feature_dropout(o.feature_dropout) {
+    : visual_size(o.feature_size - o.angle_size - o.extra_size), feature_dropout(o.feature_dropout) {
   embedding = register_module(
       "embedding",
       torch::nn::Sequential(torch::nn::Linear(o.angle_size, o.action_embedding), torch::nn::Tanh()));

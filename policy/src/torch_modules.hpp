@@ -47,8 +47,9 @@ struct InstructionEncoderModuleImpl : torch::nn::Module {
 TORCH_MODULE(InstructionEncoderModule);
 
 struct DecoderOptions {
-  int feature_size = 0;  // F = visual + angle columns
-  int angle_size = 128;  // trailing columns of F (no feature dropout)
+  int feature_size = 0;  // F = visual + angle + extra columns
+  int angle_size = 128;  // columns after the visual ones (no feature dropout)
+  int extra_size = 0;    // columns after the angle ones (no feature dropout): graph features
   int action_embedding = 64;
   int hidden = 256;
   double dropout = 0.5;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <avln/graph/io.hpp>
 #include <avln/synthetic/synthetic_world.hpp>
 #include <filesystem>
 
@@ -105,6 +106,39 @@ TEST(TrainCli, InitStartsFromAFollowerAndChecksItsObservations) {
             std::string::npos)
       << bad.err;
   EXPECT_FALSE(std::filesystem::exists(out / "third" / "run.json"));
+}
+
+// The observation options of issue "agent quality": tied words, graph features and environmental
+// dropout train, are stored in the checkpoint, and `avln run` rebuilds those observations from it.
+TEST(TrainCli, ObservationOptionsTrainAndRunFromTheCheckpoint) {
+  const auto out = temp_dir("train_cli_options");
+  auto args = small_follower_args(out / "run", "1");
+  args.insert(args.end(), {"--view-encoding", "tied_words", "--graph-features", "--env-dropout", "0.3"});
+  const auto t = run_cli(args);
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("as tied_words + 128 angle + 4 graph"), std::string::npos) << t.out;
+  const auto run_json = graph::read_text_file(out / "run" / "run.json");
+  EXPECT_NE(run_json.find("\"environment_dropout\": 0.3"), std::string::npos) << run_json;
+  const auto w = small_world();
+  const auto r =
+      run_cli({"run", "--checkpoint", (out / "run" / "best.pt").string(), "--data", w.string(), "--episodes",
+               (w / "R2R" / "R2R_val_unseen.json").string(), "--out", (out / "results.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(mp rules, 6 scored)"), std::string::npos) << r.out;
+  // Exploring with the follower's own look-ahead observes the explored viewpoints the same way.
+  const auto a = run_cli({"run", "--checkpoint", (out / "run" / "best.pt").string(), "--data", w.string(),
+                          "--episodes", (w / "R2R" / "R2R_val_unseen.json").string(), "--out",
+                          (out / "explored.json").string(), "--explore", "all"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  // Out-of-range dropout and an unknown encoding are refused before anything is written.
+  for (const auto& [flag, value] : {std::pair{"--env-dropout", "1.5"}, {"--view-encoding", "glove"}}) {
+    auto bad = small_follower_args(out / "bad", "1");
+    bad.insert(bad.end(), {flag, value});
+    const auto b = run_cli(bad);
+    EXPECT_NE(b.exit_code, 0) << flag;
+    EXPECT_NE(b.err.find(flag), std::string::npos) << b.err;
+    EXPECT_FALSE(std::filesystem::exists(out / "bad" / "run.json"));
+  }
 }
 
 }  // namespace

@@ -259,6 +259,29 @@ TEST(NavigatorSynthetic, EveryPrimitiveIsATurnATiltOrAMoveAlongAnEdge) {
   }
 }
 
+// Each step's observation carries the navigation path so far: the start, then every viewpoint moved
+// to, ending where the agent stands (what the visited graph feature reads).
+TEST(NavigatorSynthetic, ObservationsCarryThePathWalkedSoFar) {
+  struct PathChecker : NavigatorVisitor {
+    std::map<std::size_t, std::vector<graph::VertexId>> walked;
+    int steps = 0;
+    void on_step(int, std::span<const StepObservation> obs, std::span<const Logits>,
+                 std::span<const int>) override {
+      for (const auto& o : obs) {
+        auto& w = walked[o.slot];
+        if (w.empty() || w.back() != o.viewpoint) w.push_back(o.viewpoint);
+        ASSERT_NE(o.visited, nullptr);
+        EXPECT_EQ(*o.visited, w) << o.episode->instr_id;
+        ++steps;
+      }
+    }
+  } checker;
+  RandomScorer random(3);
+  Navigator(synthetic(), random, {.choice = Choice::sample, .max_steps = 6, .seed = 2})
+      .run(synthetic_episodes(), &checker);
+  EXPECT_GT(checker.steps, 100);
+}
+
 TEST(NavigatorSynthetic, TeacherForcingEqualsArgmaxOverTheTeacherScorer) {
   expect_teacher_forcing_equals_argmax(synthetic(), synthetic_episodes());
 }

@@ -25,8 +25,14 @@ TEST(ObservationSpec, JsonRoundTripsEveryField) {
   const auto s = custom();
   EXPECT_EQ(s.to_json(),
             "{\"kind\": \"objects\", \"weight\": \"binary\", \"normalisation\": \"l2\", \"hash_dims\": 0, "
-            "\"allow_missing\": true, \"angle_size\": 128, \"vocabulary\": [\"chair\", \"table\", \"bed\"]}");
+            "\"allow_missing\": true, \"angle_size\": 128, \"vocabulary\": [\"chair\", \"table\", \"bed\"], "
+            "\"view_encoding\": \"bag\", \"graph_features\": false}");
   EXPECT_EQ(ObservationSpec::from_json(s.to_json(), "m.pt"), s);
+  auto tied = s;
+  tied.view_encoding = ViewEncoding::tied_words;
+  tied.graph_features = true;
+  EXPECT_EQ(ObservationSpec::from_json(tied.to_json(), "m.pt"), tied);
+  EXPECT_EQ(tied.feature_size(), 3 + 128 + 4);
   ObservationSpec hashed;
   hashed.hash_dims = 64;
   hashed.angle_size = 32;
@@ -57,6 +63,15 @@ TEST(ObservationSpec, MissingUnknownAndBadFieldsAreErrorsNamingTheCheckpoint) {
   const std::string words = "[\"chair\", \"table\", \"bed\"]";
   bad.replace(bad.find(words), words.size(), "[]");
   EXPECT_EQ(error(bad), "m.pt: observations vocabulary: give either a vocabulary or hash_dims > 0");
+  bad = json;
+  bad.replace(bad.find("\"bag\""), 5, "\"bow\"");
+  EXPECT_EQ(error(bad), "m.pt: observations view_encoding: unknown 'bow' (expected bag, tied_words)");
+  bad = json.substr(0, json.rfind("false")) + "1}";
+  EXPECT_NE(error(bad).find("m.pt: observations graph_features"), std::string::npos);
+  // The fields added after the first release may be absent (older checkpoints): today's defaults.
+  const auto old = ObservationSpec::from_json(json.substr(0, json.find(", \"view_encoding\"")) + "}", "m.pt");
+  EXPECT_EQ(old.view_encoding, ViewEncoding::bag);
+  EXPECT_FALSE(old.graph_features);
 }
 
 // Every feature row a source gives for the first steps of some episodes.

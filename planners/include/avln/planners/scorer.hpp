@@ -48,6 +48,7 @@ struct StepObservation {
   double elevation = 0;  // agent's snapped elevation
   int view_index = 12;
   const std::vector<graph::Candidate>* candidates = nullptr;  // K navigable candidates, EnvDrop order
+  const std::vector<graph::VertexId>* visited = nullptr;      // the navigation path so far, or null
   int teacher_action = -1;      // teacher's index in 0..K (K = STOP); -1 without a goal
   double distance_to_goal = 0;  // metres; 0 without a goal
   FeatureMatrix panorama;

@@ -29,19 +29,20 @@ struct FollowerAccess;  // the training code of this layer (policy/src)
 
 struct FollowerConfig {
   std::vector<std::string> vocabulary;  // token list, index = id (<PAD> = 0); its size is the vocab size
-  int feature_size = 0;                 // F: columns of a panorama / candidate row (visual + angle)
-  int angle_size = 128;       // trailing columns of F that are the angle feature (no feature dropout)
+  int feature_size = 0;       // F: columns of a panorama / candidate row (observations.feature_size())
+  int angle_size = 128;       // columns of F after the visual ones that are the angle feature (no dropout)
   int word_embedding = 128;   // wemb (EnvDrop 256)
   int hidden = 256;           // rnn_dim (EnvDrop 512); each encoder direction has hidden/2
   int action_embedding = 64;  // aemb
   double dropout = 0.5;
-  double feature_dropout = 0.4;
-  int max_instruction_length = 80;  // maxInput, tokens including <BOS> and <EOS>
-  ObservationSpec observations;     // what the features are (stored with the weights, compared on resume)
+  double feature_dropout = 0.4;      // of the view vector's visual columns, per entry
+  double environment_dropout = 0.0;  // of the object-word columns, one mask per building and batch
+  int max_instruction_length = 80;   // maxInput, tokens including <BOS> and <EOS>
+  ObservationSpec observations;      // what the features are (stored with the weights, compared on resume)
 
   bool operator==(const FollowerConfig&) const = default;
   // One-line JSON of the sizes (every field but the vocabulary and the observations), and its inverse
-  // (throws policy::Error naming `source`).
+  // (throws policy::Error naming `source`; environment_dropout may be absent, as in older checkpoints).
   std::string to_json() const;
   static FollowerConfig from_json(const std::string& json, std::vector<std::string> vocabulary,
                                   ObservationSpec observations, const std::string& source);
@@ -77,6 +78,13 @@ class Follower final : public planners::Scorer {
   // Throws policy::Error while the trainer records this follower's steps.
   void reorder(std::span<const std::size_t> parents) override;
   void end() override;
+
+  // What the decoder sees of feature rows (n x F): the view encoder's rows (n x visual + angle + graph
+  // columns, the visual part word_embedding wide with tied_words), without dropout.
+  planners::FeatureMatrix encode_views(const planners::FeatureMatrix& rows) const;
+  // The instruction encoder's embedding of `token` (word_embedding values). Throws policy::Error for a
+  // token outside the vocabulary.
+  std::vector<float> token_embedding(std::int64_t token) const;
 
   // Parameters only, with the config, vocabulary and observation spec, written atomically.
   void save(const std::filesystem::path& file) const;

@@ -4,11 +4,14 @@
 //        auto obs = avln::policy::build_observations(spec, "data/BBox", scans);  // *obs.features
 //        auto again = avln::policy::ObservationSpec::from_json(spec.to_json(), "model.pt");
 //
-// JSON (one object, every field required, no other field):
+// JSON (one object, no other field; the last two optional, defaults as shown, for older checkpoints):
 //   {"kind": "objects", "weight": "area_fraction" | "binary", "normalisation": "none" | "l1" | "l2",
-//    "hash_dims": 0, "allow_missing": false, "angle_size": 128, "vocabulary": ["chair", ...]}
-// Later encoders add their options as further fields (and a new kind where they are not object
-// annotations); from_json then reads them too.
+//    "hash_dims": 0, "allow_missing": false, "angle_size": 128, "vocabulary": ["chair", ...],
+//    "view_encoding": "bag" | "tied_words", "graph_features": false}
+// view_encoding: how a model turns a view's object words into its view vector: "bag", a learned
+// weighting of the word columns as they are; "tied_words", the area-weighted sum of the instruction
+// encoder's embeddings of the words (docs/agent.md 1.6). graph_features: planners::kGraphFeatureSize
+// columns after the angle feature (planners/graph_features.hpp).
 #pragma once
 
 #include <avln/graph/features/object_observations.hpp>
@@ -23,6 +26,7 @@
 namespace avln::policy {
 
 enum class ObservationKind { objects };  // REVERIE object annotations (graph::ObjectObservations)
+enum class ViewEncoding { bag, tied_words };
 
 struct ObservationSpec {
   ObservationKind kind = ObservationKind::objects;
@@ -32,6 +36,13 @@ struct ObservationSpec {
   bool allow_missing = false;                 // a viewpoint without a BBox file gets zeros
   int angle_size = graph::kAngleFeatureSize;  // angle columns after the visual ones
   std::vector<std::string> vocabulary;        // object words = visual dimensions (empty with hash_dims)
+  ViewEncoding view_encoding = ViewEncoding::bag;
+  bool graph_features = false;
+
+  // Columns of a feature row: visual (object words or hash dimensions), angle, graph features.
+  std::size_t visual_size() const { return hash_dims > 0 ? hash_dims : vocabulary.size(); }
+  int graph_size() const;
+  int feature_size() const { return static_cast<int>(visual_size()) + angle_size + graph_size(); }
 
   bool operator==(const ObservationSpec&) const = default;
   std::string to_json() const;
@@ -55,3 +66,10 @@ BuiltObservations build_observations(const ObservationSpec& spec, const std::fil
                                      const graph::ScanSet& scans);
 
 }  // namespace avln::policy
+
+// Text names: "bag", "tied_words".
+template <>
+struct avln::EnumNames<avln::policy::ViewEncoding> {
+  static constexpr std::array<std::pair<policy::ViewEncoding, std::string_view>, 2> table{
+      {{policy::ViewEncoding::bag, "bag"}, {policy::ViewEncoding::tied_words, "tied_words"}}};
+};
