@@ -8,7 +8,7 @@ packages=(
   libompl-dev liboctomap-dev
   libtorch-dev libgloo-dev libopenblas0-openmp
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
-  libsimdjson-dev nlohmann-json3-dev libcli11-dev libfmt-dev zlib1g-dev
+  libsimdjson-dev nlohmann-json3-dev libcli11-dev libfmt-dev zlib1g-dev libcairo2-dev
   python3 python3-networkx python3-numpy python3-torch hyperfine
   clang-format
 )

@@ -10,3 +10,13 @@ find_package(octomap REQUIRED)
 # OMPL ships no imported target, only variables: wrap them (see cmake/AvlnOmpl.cmake).
 find_package(ompl REQUIRED)
 include(${CMAKE_CURRENT_LIST_DIR}/AvlnOmpl.cmake)
+# cairo (optional): PNG output of avln draw / plot. Without it those write SVG only.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(cairo QUIET IMPORTED_TARGET GLOBAL cairo)
+endif()
+if(TARGET PkgConfig::cairo)
+  message(STATUS "cairo ${cairo_VERSION}: PNG pictures enabled")
+else()
+  message(STATUS "cairo not found: PNG pictures disabled (SVG only)")
+endif()
