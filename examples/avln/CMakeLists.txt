@@ -3,10 +3,12 @@
 # to avln-learn, found next to itself (build tree and install tree alike) or in PATH.
 set(avln_libraries avln::graph avln::synthetic avln::evaluation avln::planners avln_internal CLI11::CLI11)
 
+add_subdirectory(pictures)
 add_executable(avln main.cpp process_heap.cpp learned_commands.cpp graph_command.cpp routes_command.cpp baseline_command.cpp
-                    eval_command.cpp synth_command.cpp observations_command.cpp)
+                    eval_command.cpp synth_command.cpp observations_command.cpp draw_command.cpp plot_command.cpp
+                    report_command.cpp)
 target_compile_options(avln PRIVATE ${AVLN_WARNINGS})
-target_link_libraries(avln PRIVATE ${avln_libraries})
+target_link_libraries(avln PRIVATE ${avln_libraries} avln_pictures)
 install(TARGETS avln RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TARGET avln::policy)

@@ -15,6 +15,9 @@ void add_baseline_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_observations_command(CLI::App& app);
+void add_draw_command(CLI::App& app);
+void add_plot_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 // avln-learn (libtorch); the demo is in avln when libtorch is not built, then without the follower.
 void add_train_command(CLI::App& app);
 void add_run_command(CLI::App& app);

@@ -1,5 +1,6 @@
-// avln: graph statistics, evaluation, baseline agents, synthetic worlds, route sampling; the learned
-// commands (train, run, demo) are handed over to avln-learn, so that avln itself never loads libtorch.
+// avln: graph statistics, evaluation, baseline agents, synthetic worlds, route sampling, pictures and
+// reports; the learned commands (train, run, demo) are handed over to avln-learn, so that avln itself
+// never loads libtorch.
 // Usage: avln --help
 #include "commands.hpp"
 #include "learned_commands.hpp"
@@ -16,6 +17,9 @@ int main(int argc, char** argv) {
   avln::cli::add_eval_command(app);
   avln::cli::add_synth_command(app);
   avln::cli::add_observations_command(app);
+  avln::cli::add_draw_command(app);
+  avln::cli::add_plot_command(app);
+  avln::cli::add_report_command(app);
 #ifdef AVLN_WITH_LEARN_EXECUTABLE
   avln::cli::list_learned_commands(app);
 #else
