@@ -68,3 +68,16 @@ if(TARGET examples_tests)
     set_tests_properties(examples PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
   endif()
 endif()
+# The pictures' tests read PNGs back with cairo where the build found it (tests/examples/png_pixels.hpp).
+# The headless-browser test of `avln report` is its own entry, skipped (not failed) without chromium.
+if(TARGET examples_tests)
+  target_link_libraries(examples_tests PRIVATE avln::evaluation)
+  if(TARGET PkgConfig::cairo)
+    target_link_libraries(examples_tests PRIVATE PkgConfig::cairo)
+    target_compile_definitions(examples_tests PRIVATE AVLN_TEST_HAVE_CAIRO)
+  endif()
+  set_property(TEST examples APPEND PROPERTY ENVIRONMENT "GTEST_FILTER=-ReportBrowser.*")
+  add_test(NAME examples.browser COMMAND examples_tests --gtest_filter=ReportBrowser.*)
+  set_tests_properties(examples.browser PROPERTIES LABELS examples TIMEOUT 300
+                       SKIP_REGULAR_EXPRESSION "chromium not found in PATH")
+endif()
