@@ -140,6 +140,11 @@ TEST(DrawCli, SvgHoldsTheGraphThePathAndTheTrajectoryWhereTheTransformPutsThem) 
   ASSERT_EQ(lines.size(), 1u);
   ASSERT_GT(walk_of(trajectory).size(), 1u);
   expect_points(lines[0]->points(), w.scan, walk_of(trajectory), t);
+  const auto* end = with_id(elements, "end");
+  ASSERT_TRUE(end);
+  const auto [ex, ey] = t.pixel(w.scan.position(w.scan.index(trajectory.back().viewpoint)));
+  EXPECT_NEAR(end->number("cx"), ex, kSvgTolerance);
+  EXPECT_NEAR(end->number("cy"), ey, kSvgTolerance);
   // The scale bar is as long as the metres it says, and the title holds the instruction's first words.
   const auto bars = with_class(elements, "scale-bar");
   ASSERT_EQ(bars.size(), 1u);

@@ -22,6 +22,7 @@ constexpr Color kReference{44, 160, 44};
 constexpr Color kTrajectory{31, 79, 209};
 constexpr Color kBackAndForth{255, 127, 14};
 constexpr double kOtherFloorAlpha = 0.18;
+constexpr double kRampMinMetres = 3;
 
 // Viewpoint colour by height: purple (lowest) - brown - mustard (highest).
 Color height_color(double t) {
@@ -114,6 +115,10 @@ Picture episode_plan(const graph::Scan& scan, const graph::Episode& episode,
   HeightRange all, episode_range;
   for (graph::VertexId v = 0; v < scan.size(); ++v)
     if (scan.included(v)) all.add(scan.position(v).z());
+  // The ramp spans at least one storey (kRampMinMetres), so that one floor's small steps stay one colour.
+  const double ramp_mid = (all.lo + all.hi) / 2;
+  all.add(ramp_mid - kRampMinMetres / 2);
+  all.add(ramp_mid + kRampMinMetres / 2);
   for (auto v : reference) episode_range.add(scan.position(v).z());
   for (auto v : walk) episode_range.add(scan.position(v).z());
   const auto other_floor = [&](graph::VertexId v) {
@@ -182,6 +187,11 @@ Picture episode_plan(const graph::Scan& scan, const graph::Episode& episode,
   } else if (walk.size() == 1) {
     picture.add(circle(at(walk[0]), 5, std::nullopt, Stroke{kTrajectory, 2.5})).cls = "trajectory";
   }
+  if (!walk.empty()) {
+    const auto end = at(walk.back());
+    picture.add(circle(end, 6.5, std::nullopt, Stroke{{255, 255, 255}, 4.5}));
+    picture.add(circle(end, 6.5, std::nullopt, Stroke{kTrajectory, 2.5})).id = "end";
+  }
   const auto start = at(reference.front());
   picture.add(rect({start.x - 8, start.y - 8}, 16, 16, kStartColor, Stroke{kInk, 1.2})).id = "start";
   picture.add(circle(goal, 8, kGoalColor, Stroke{kInk, 1.2})).id = "goal";
@@ -201,7 +211,8 @@ Picture episode_plan(const graph::Scan& scan, const graph::Episode& episode,
       [](Picture& p, Point c) {
         p.add(circle(c, 9, kGoalColor.with_alpha(0.06), Stroke{kGoalColor.with_alpha(0.7), 1.5, {4, 3}}));
       },
-      fmt::format("success radius ({:g} m around the goal)", options.success_distance));
+      fmt::format("{:g} m around the goal (success: graph distance < {:g} m)", options.success_distance,
+                  options.success_distance));
   legend.entry(
       [](Picture& p, Point c) {
         p.add(line({c.x - 12, c.y}, {c.x + 12, c.y}, Stroke{kReference.with_alpha(0.45), 10}));
@@ -218,6 +229,11 @@ Picture episode_plan(const graph::Scan& scan, const graph::Episode& episode,
           p.add(line({c.x - 12, c.y}, {c.x + 12, c.y}, Stroke{kBackAndForth, 3, {7, 4}}));
         },
         "edge walked more than once (exploration, back and forth)");
+    legend.entry(
+        [](Picture& p, Point c) {
+          p.add(circle(c, 5.5, std::nullopt, Stroke{kTrajectory, 2.5}));
+        },
+        "the agent's final viewpoint");
   }
   legend.entry(
       [](Picture& p, Point c) {

@@ -24,8 +24,8 @@ span.badge { display: inline-block; border-radius: 4px; padding: 1px 7px; margin
 span.success { background: #d8f3dc; color: #1b5e20; }
 span.failure { background: #fde2e1; color: #8e1b14; }
 div.pictures { display: flex; gap: 12px; flex-wrap: wrap; }
-div.pictures figure { margin: 0; }
-div.pictures img { width: 560px; height: auto; border: 1px solid #eee; }
+div.pictures figure { margin: 0; flex: 1 1 0; min-width: 300px; max-width: 640px; }
+div.pictures img { width: 100%; height: auto; border: 1px solid #eee; }
 div.pictures figcaption { font-size: 12px; color: #555; }
 button#more { margin: 6px 0 30px 0; }
 )css";

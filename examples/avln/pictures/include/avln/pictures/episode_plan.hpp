@@ -5,17 +5,17 @@
 //        avln::pictures::write_picture(picture, "plan.svg");
 //
 // Positions: PlanTransform (plan_transform.hpp). Floors: every included viewpoint is a circle coloured
-// by its camera height z (legend ramp); viewpoints more than kFloorMarginMetres below the lowest or
-// above the highest viewpoint of the episode (reference path and trajectory) are on other floors and
-// drawn faded, as are the edges that touch them. Exploration: results files and `avln run --stats`
-// carry no per-episode exploration sub-paths (the stats file holds aggregates only), so the moves of
-// the trajectory over an edge it walks more than once (either direction), the back-and-forth of an
-// exploring agent, are drawn dashed on top of the trajectory line.
-// Distinctive colours, for readers of the pixels: the start marker is a square filled with kStartColor,
-// the goal marker a circle filled with kGoalColor, both drawn last.
-// SVG classes: edge, viewpoint (data-viewpoint; "other-floor" added when faded), reference (polyline),
-// trajectory (polyline of the trajectory's viewpoints, consecutive repeats removed), back-and-forth
-// (one line per such move), success-circle, scale-bar (data-metres), and the ids start and goal.
+// by its camera height z (legend ramp: the scan's range of z, widened to at least 3 m); viewpoints more than
+// kFloorMarginMetres below the lowest or above the highest viewpoint of the episode (reference path and
+// trajectory) are on other floors and drawn faded, as are the edges that touch them. Exploration: results
+// files and `avln run --stats` carry no per-episode exploration sub-paths (the stats file holds aggregates
+// only), so the moves of the trajectory over an edge it walks more than once (either direction), the
+// back-and-forth of an exploring agent, are drawn dashed on top of the trajectory line. Distinctive colours,
+// for readers of the pixels: the start marker is a square filled with kStartColor, the goal marker a circle
+// filled with kGoalColor, both drawn last. SVG classes: edge, viewpoint (data-viewpoint; "other-floor" added
+// when faded), reference (polyline), trajectory (polyline of the trajectory's viewpoints, consecutive repeats
+// removed), back-and-forth (one line per such move), success-circle, scale-bar (data-metres), and the ids
+// start, goal and end (a ring at the trajectory's last viewpoint).
 #pragma once
 
 #include <avln/graph/data/dataset.hpp>
