@@ -21,8 +21,8 @@ bool mentions_libtorch(const std::string& text) {
 TEST(DispatchCli, HelpListsEveryCommand) {
   const auto r = run_cli({"--help"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* command :
-       {"graph", "routes", "baseline", "eval", "synth", "observations", "train", "run", "demo"})
+  for (const char* command : {"graph", "routes", "baseline", "eval", "synth", "observations", "draw", "plot",
+                              "report", "train", "run", "demo"})
     EXPECT_NE(r.out.find("\n  " + std::string(command) + " "), std::string::npos) << command << "\n" << r.out;
 }
 

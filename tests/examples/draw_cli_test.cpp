@@ -214,6 +214,23 @@ TEST(DrawCli, PngMarkersLieAtTheirViewpointsPixels) {
 #endif
 }
 
+// cairo is opened on the first PNG only (docs/design-notes.md): avln neither links it nor loads it for
+// an SVG.
+TEST(DrawCli, CairoIsLoadedForPngOnly) {
+  const auto ldd = run_process({"ldd", cli_program("avln").string()});
+  ASSERT_EQ(ldd.exit_code, 0) << ldd.err;
+  EXPECT_EQ(ldd.out.find("libcairo"), std::string::npos) << ldd.out;
+  const auto dir = temp_dir("draw-cli-loads");
+  const auto svg = run_cli(draw_args(world(), dir / "plan.svg"), {"LD_DEBUG=libs"});
+  ASSERT_EQ(svg.exit_code, 0);
+  EXPECT_EQ(svg.err.find("libcairo"), std::string::npos);
+#ifdef AVLN_TEST_HAVE_CAIRO
+  const auto png = run_cli(draw_args(world(), dir / "plan.png"), {"LD_DEBUG=libs"});
+  ASSERT_EQ(png.exit_code, 0);
+  EXPECT_NE(png.err.find("libcairo.so.2"), std::string::npos);
+#endif
+}
+
 TEST(DrawCli, PngWithoutCairoIsOneLineError) {
 #ifdef AVLN_TEST_HAVE_CAIRO
   GTEST_SKIP() << "built with cairo";
