@@ -5,6 +5,7 @@
 
 #include <avln/graph/data/dataset.hpp>
 #include <avln/graph/io.hpp>
+#include <avln/synthetic/synthetic_world.hpp>
 #include <cstdlib>
 
 #include "cli_runner.hpp"
@@ -17,33 +18,48 @@ namespace avln::test {
 namespace {
 
 struct Report {
+  std::filesystem::path world;
   std::filesystem::path dir;
   std::vector<SvgElement> elements;  // of index.html
 };
 
-// The shortest and random agents on the small world's val_seen, reported side by side.
-const Report& synthetic_report() {
-  static const Report report = [] {
-    const auto w = small_world();
-    const auto dir = temp_dir("report-cli");
-    for (const char* agent : {"shortest", "random"}) {
-      const auto r = run_cli({"baseline", "--agent", agent, "--connectivity", (w / "connectivity").string(),
-                              "--episodes", (w / "R2R" / "R2R_val_seen.json").string(), "--out",
-                              (dir / (std::string(agent) + ".json")).string()});
-      if (r.exit_code != 0) throw std::runtime_error(r.err);
-    }
-    const auto r = run_cli({"report", "--connectivity", (w / "connectivity").string(), "--episodes",
-                            (w / "R2R" / "R2R_val_seen.json").string(), (dir / "shortest.json").string(),
-                            (dir / "random.json").string(), "--out", (dir / "page").string()});
+// The small world's options in a folder of this test's own: ReportBrowser.* runs in a process of its
+// own (examples.browser) beside the examples process, and small_world()'s folder is recreated by each
+// process that first asks for it.
+std::filesystem::path own_world(const std::string& name) {
+  const auto dir = temp_dir(name);
+  graph::SyntheticWorld::generate({.seed = 4,
+                                   .houses = 3,
+                                   .unseen_houses = 1,
+                                   .train_paths_per_house = 4,
+                                   .val_seen_paths_per_house = 1,
+                                   .val_unseen_paths_per_house = 2,
+                                   .test_paths_per_house = 1,
+                                   .instructions_per_path = 3})
+      .write(dir);
+  return dir;
+}
+
+// The shortest and random agents on the world's val_seen, reported side by side, under `name`.
+Report synthetic_report(const std::string& name) {
+  const auto w = own_world(name + "-world");
+  const auto dir = temp_dir(name);
+  for (const char* agent : {"shortest", "random"}) {
+    const auto r = run_cli({"baseline", "--agent", agent, "--connectivity", (w / "connectivity").string(),
+                            "--episodes", (w / "R2R" / "R2R_val_seen.json").string(), "--out",
+                            (dir / (std::string(agent) + ".json")).string()});
     if (r.exit_code != 0) throw std::runtime_error(r.err);
-    return Report{dir / "page", svg_elements(graph::read_text_file(dir / "page" / "index.html"))};
-  }();
-  return report;
+  }
+  const auto r = run_cli({"report", "--connectivity", (w / "connectivity").string(), "--episodes",
+                          (w / "R2R" / "R2R_val_seen.json").string(), (dir / "shortest.json").string(),
+                          (dir / "random.json").string(), "--out", (dir / "page").string()});
+  if (r.exit_code != 0) throw std::runtime_error(r.err);
+  return Report{w, dir / "page", svg_elements(graph::read_text_file(dir / "page" / "index.html"))};
 }
 
 TEST(ReportCli, PageHoldsTheMetricsSideBySideAndEveryEpisodeWithItsPictures) {
-  const auto& report = synthetic_report();
-  const auto episodes = graph::Dataset::load(small_world() / "R2R" / "R2R_val_seen.json").episodes();
+  const auto report = synthetic_report("report-cli");
+  const auto episodes = graph::Dataset::load(report.world / "R2R" / "R2R_val_seen.json").episodes();
   std::vector<std::string> headers, rows, outcomes, pictures;
   bool in_table = false;
   for (const auto& e : report.elements) {
@@ -136,8 +152,8 @@ std::string find_chromium() {
 TEST(ReportBrowser, PageLoadsWithoutConsoleErrorsAndShowsTheTableAndAPicture) {
   const auto chromium = find_chromium();
   if (chromium.empty()) GTEST_SKIP() << "chromium not found in PATH: the headless browser test is skipped";
-  const auto& report = synthetic_report();
-  const auto dir = temp_dir("report-browser");
+  const auto report = synthetic_report("report-browser");
+  const auto dir = temp_dir("report-browser-chromium");
   const auto url = "file://" + std::filesystem::absolute(report.dir / "index.html").string();
   const std::vector<std::string> common{"timeout",
                                         "120",
