@@ -16,13 +16,15 @@ namespace avln::pictures {
 namespace {
 
 // The cairo functions used, resolved once; each pointer has the type of the header's declaration.
-#define AVLN_CAIRO_FUNCTIONS(X)                                                                        \
-  X(image_surface_create)                                                                              \
-  X(surface_destroy)                                                                                   \
-  X(create) X(destroy) X(set_line_cap) X(set_line_join) X(set_source_rgba) X(paint) X(status)          \
-      X(status_to_string) X(surface_flush) X(surface_write_to_png) X(move_to) X(line_to) X(close_path) \
-          X(new_sub_path) X(arc) X(rectangle) X(select_font_face) X(set_font_size) X(text_extents)     \
-              X(show_text) X(new_path) X(fill) X(fill_preserve) X(set_line_width) X(set_dash) X(stroke)
+// clang-format off
+#define AVLN_CAIRO_FUNCTIONS(X)                                                         \
+  X(image_surface_create) X(surface_destroy) X(create) X(destroy) X(set_line_cap)      \
+  X(set_line_join) X(set_source_rgba) X(paint) X(status) X(status_to_string)          \
+  X(surface_flush) X(surface_write_to_png) X(move_to) X(line_to) X(close_path)        \
+  X(new_sub_path) X(arc) X(rectangle) X(select_font_face) X(set_font_size)            \
+  X(text_extents) X(show_text) X(new_path) X(fill) X(fill_preserve) X(set_line_width) \
+  X(set_dash) X(stroke)
+// clang-format on
 
 struct Cairo {
 #define AVLN_CAIRO_POINTER(name) decltype(&::cairo_##name) name = nullptr;
