@@ -182,6 +182,37 @@ TEST(ReportBrowser, PageLoadsWithoutConsoleErrorsAndShowsTheTableAndAPicture) {
   EXPECT_NE(d.out.find("matching episodes shown"), std::string::npos);
   EXPECT_NE(d.out.find("<table id=\"metrics\">"), std::string::npos);
   EXPECT_NE(d.out.find(" src=\"pictures/0/"), std::string::npos);
+  // The filters, set through the address: outcome and scan together, then text; the counts are those
+  // the cards' data attributes give.
+  struct Card {
+    std::string scan, outcomes, text;
+  };
+  std::vector<Card> cards;
+  for (const auto& e : report.elements)
+    if (e.tag == "article")
+      cards.push_back({e.attr("data-scan"), e.attr("data-outcomes"), e.attr("data-text")});
+  ASSERT_FALSE(cards.empty());
+  const auto count_line = [&](const std::string& hash) {
+    auto args = common;
+    args.push_back("--dump-dom");
+    args.push_back(url + "#" + hash);
+    const auto r = run_process(args);
+    EXPECT_EQ(r.err.find(":CONSOLE"), std::string::npos) << r.err;
+    const auto at = r.out.find("<span id=\"count\">");
+    return at == std::string::npos ? r.out : r.out.substr(at + 17, r.out.find('<', at + 17) - at - 17);
+  };
+  const auto expected = [&](auto keep) {
+    const auto n = std::count_if(cards.begin(), cards.end(), keep);
+    return std::to_string(n) + " of " + std::to_string(n) + " matching episodes shown (" +
+           std::to_string(cards.size()) + " in all)";
+  };
+  const auto scan = cards.front().scan;
+  EXPECT_EQ(count_line("outcome=failure:1&scan=" + scan),
+            expected([&](const Card& c) { return c.scan == scan && c.outcomes[1] == '0'; }));
+  EXPECT_EQ(count_line("outcome=success:1"), expected([&](const Card& c) { return c.outcomes[1] == '1'; }));
+  const std::string word = "bedroom";
+  EXPECT_EQ(count_line("text=" + word),
+            expected([&](const Card& c) { return c.text.find(word) != std::string::npos; }));
 #ifdef AVLN_TEST_HAVE_CAIRO
   // The screenshot shows a picture: its start and goal markers' colours (scaled, so with a tolerance).
   const auto image = read_png(dir / "page.png");

@@ -1,7 +1,7 @@
 // The report page's inline style sheet and script (html_report.cpp). The script filters the episode
-// cards by outcome, scan and text, shows at most kPage of the matches (more on request), gives the shown
-// cards' pictures their src (so that hidden cards load nothing), and reports a picture that fails to
-// load on the console.
+// cards by outcome, scan and text (read from and written to the address too: #outcome=..&scan=..&text=..),
+// shows at most kPage of the matches (more on request), gives the shown cards' pictures their src (so
+// that hidden cards load nothing), and reports a picture that fails to load on the console.
 #pragma once
 
 namespace avln::pictures::report_assets {
@@ -69,7 +69,25 @@ inline constexpr const char* kScript = R"js(
         cards.length + " in all)";
     more.style.display = matching > shown ? "" : "none";
   }
-  function restart() { shown = kPage; update(); }
+  // The filters live in the address too (#outcome=...&scan=...&text=...), so that a filtered view can
+  // be bookmarked or opened directly.
+  function read_hash() {
+    var params = new URLSearchParams(window.location.hash.slice(1));
+    if (params.has("outcome")) outcome.value = params.get("outcome");
+    if (outcome.selectedIndex < 0) outcome.value = "all";
+    if (params.has("scan")) scan.value = params.get("scan");
+    if (scan.selectedIndex < 0) scan.value = "";
+    if (params.has("text")) search.value = params.get("text");
+  }
+  function write_hash() {
+    var params = new URLSearchParams();
+    if (outcome.value !== "all") params.set("outcome", outcome.value);
+    if (scan.value) params.set("scan", scan.value);
+    if (search.value) params.set("text", search.value);
+    var hash = params.toString();
+    history.replaceState(null, "", hash ? "#" + hash : window.location.pathname + window.location.search);
+  }
+  function restart() { shown = kPage; write_hash(); update(); }
   outcome.addEventListener("change", restart);
   scan.addEventListener("change", restart);
   search.addEventListener("input", restart);
@@ -77,6 +95,8 @@ inline constexpr const char* kScript = R"js(
   Array.prototype.forEach.call(document.querySelectorAll("div.pictures img"), function (img) {
     img.addEventListener("error", function () { console.error("avln report: picture failed to load: " + img.src); });
   });
+  window.addEventListener("hashchange", function () { read_hash(); shown = kPage; update(); });
+  read_hash();
   update();
 })();
 )js";
