@@ -94,6 +94,27 @@ void expect_points(const std::vector<std::pair<double, double>>& points, const g
   }
 }
 
+// episode_plan.hpp: a viewpoint more than 1.5 m below the lowest or above the highest viewpoint of the
+// reference path and the trajectory is on another floor (class other-floor), and so is an edge that
+// touches one. Returns how many viewpoints are.
+std::size_t expect_floors(const std::vector<SvgElement>& elements, const graph::Scan& scan,
+                          const std::vector<std::string>& episode_viewpoints) {
+  double lo = 1e9, hi = -1e9;
+  for (const auto& v : episode_viewpoints) {
+    lo = std::min(lo, scan.position(scan.index(v)).z());
+    hi = std::max(hi, scan.position(scan.index(v)).z());
+  }
+  std::size_t other = 0;
+  for (const auto& e : elements) {
+    if (!e.has_class("viewpoint")) continue;
+    const double z = scan.position(scan.index(e.attr("data-viewpoint"))).z();
+    const bool expected = z < lo - 1.5 || z > hi + 1.5;
+    EXPECT_EQ(e.has_class("other-floor"), expected) << e.attr("data-viewpoint") << " z " << z;
+    other += expected;
+  }
+  return other;
+}
+
 std::vector<std::string> walk_of(const graph::Trajectory& t) {
   return graph::without_consecutive_repeats(t, &graph::TrajectoryEntry::viewpoint);
 }
@@ -140,6 +161,9 @@ TEST(DrawCli, SvgHoldsTheGraphThePathAndTheTrajectoryWhereTheTransformPutsThem) 
   ASSERT_EQ(lines.size(), 1u);
   ASSERT_GT(walk_of(trajectory).size(), 1u);
   expect_points(lines[0]->points(), w.scan, walk_of(trajectory), t);
+  auto episode_viewpoints = w.episode.path;
+  for (const auto& v : walk_of(trajectory)) episode_viewpoints.push_back(v);
+  expect_floors(elements, w.scan, episode_viewpoints);
   const auto* end = with_id(elements, "end");
   ASSERT_TRUE(end);
   const auto [ex, ey] = t.pixel(w.scan.position(w.scan.index(trajectory.back().viewpoint)));
@@ -278,7 +302,12 @@ TEST(DrawCli, RealEpisodeOfTheShortestAgent) {
   AVLN_REQUIRE_DATA();
   const auto data = data_dir();
   const auto episodes = data / "R2R" / "R2R_val_seen.json";
-  const auto episode = graph::Dataset::load(episodes).episodes()[0];
+  // 5628_0: a scan of two floors, the lower one faded (docs/gallery.md).
+  graph::Episode episode;
+  const auto dataset = graph::Dataset::load(episodes);
+  for (const auto& e : dataset.episodes())
+    if (e.instr_id == "5628_0") episode = e;
+  ASSERT_EQ(episode.instr_id, "5628_0");
   const auto scan = graph::Scan::load(data / "connectivity" / (episode.scan + "_connectivity.json"));
   const auto out = temp_dir("draw-cli-real") / "plan.svg";
   const auto elements =
@@ -294,6 +323,7 @@ TEST(DrawCli, RealEpisodeOfTheShortestAgent) {
   ASSERT_EQ(lines.size(), 1u);
   expect_points(lines[0]->points(), scan, episode.path, t);
   EXPECT_TRUE(with_class(elements, "back-and-forth").empty());
+  EXPECT_GT(expect_floors(elements, scan, episode.path), 10u);
   bool success = false;
   for (const auto& e : with_class(elements, "subtitle"))
     success = e->text.find("NE 0.00 m") != std::string::npos;
