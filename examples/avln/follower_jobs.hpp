@@ -27,6 +27,7 @@ struct TrainCliOptions {
   int threads = 1;
   int hidden = 256, embedding = 128;
   std::size_t min_count = 5, object_min_count = 5;
+  bool quiet = false;                 // no progress, no summary lines
   std::string view_encoding = "bag";  // policy::ViewEncoding name
   bool graph_features = false;
   double feature_dropout = 0.4, environment_dropout = 0.0;

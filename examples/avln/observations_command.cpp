@@ -4,9 +4,11 @@
 
 #include <avln/graph/features/feature_cache.hpp>
 #include <avln/graph/features/object_observations.hpp>
+#include <avln/graph/progress.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 
 #include "commands.hpp"
@@ -30,12 +32,17 @@ struct CacheOptions {
   std::string cache;
   std::size_t dim = 2048;
   bool float16 = false;
+  bool quiet = false;
 };
 
 void run_cache(const CacheOptions& o) {
   const auto type = o.float16 ? graph::FeatureType::float16 : graph::FeatureType::float32;
   const auto start = Clock::now();
-  const std::size_t rows = graph::build_feature_cache(o.tsv, o.cache, o.dim, type);
+  graph::Progress progress(std::cerr, graph::progress_style(stderr, o.quiet), "viewpoints", 0, 5.0);
+  const std::size_t rows =
+      graph::build_feature_cache(o.tsv, o.cache, o.dim, type, [&](std::size_t n) { progress.update(n); });
+  progress.finish();
+  if (o.quiet) return;
   fmt::print("{}: {} viewpoints, D = {}, {}, {} bytes, built in {:.2f} s\n", o.cache, rows, o.dim,
              type_name(type), std::filesystem::file_size(o.cache), seconds_since(start));
 }
@@ -83,6 +90,7 @@ void add_observations_command(CLI::App& app) {
   cache->add_option("cache", cache_options->cache, "cache file to write")->required();
   cache->add_option("--dim", cache_options->dim, "feature size D of one view")->capture_default_str();
   cache->add_flag("--float16", cache_options->float16, "store half precision (half the size)");
+  cache->add_flag("--quiet", cache_options->quiet, "no progress and no summary (errors only)");
   cache->callback([cache_options] { run_cache(*cache_options); });
 
   auto info_path = std::make_shared<std::string>();

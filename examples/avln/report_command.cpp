@@ -6,9 +6,11 @@
 #include <avln/evaluation/results.hpp>
 #include <avln/graph/data/dataset.hpp>
 #include <avln/graph/error.hpp>
+#include <avln/graph/progress.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/pictures/html_report.hpp>
 #include <cstdio>
+#include <iostream>
 #include <memory>
 #include <unordered_map>
 
@@ -26,6 +28,7 @@ struct ReportOptions {
   std::string out;
   std::string variant = "mp";
   std::size_t max_episodes = 0;
+  bool quiet = false;
 };
 
 std::string run_name(const std::string& file) {
@@ -81,13 +84,17 @@ void run_report(const ReportOptions& o) {
     episodes.push_back(episode_of(id, by_id, by_path));
   }
   const std::size_t listed = episodes.size();
+  graph::Progress progress(std::cerr, graph::progress_style(stderr, o.quiet), "episodes", listed, 5.0);
   pictures::write_report({.scans = scans,
                           .episodes = std::move(episodes),
                           .runs = std::move(runs),
                           .subtitle = fmt::format("{}: {} episodes scored ({} rules), {} listed",
                                                   std::filesystem::path(o.episodes).filename().string(),
-                                                  evaluator.expected_ids().size(), o.variant, listed)},
+                                                  evaluator.expected_ids().size(), o.variant, listed),
+                          .on_episode = [&](std::size_t done) { progress.update(done); }},
                          o.out);
+  progress.finish();
+  if (o.quiet) return;
   std::printf("%s: %zu episodes, %zu results file(s)\n",
               (std::filesystem::path(o.out) / "index.html").c_str(), listed, o.results.size());
 }
@@ -108,6 +115,7 @@ void add_report_command(CLI::App& app) {
                   "id rules: mp (ids _0.._2, official) or envdrop (every instruction)")
       ->check(CLI::IsMember({"mp", "envdrop"}));
   cmd->add_option("--max-episodes", o->max_episodes, "list only the first N scored episodes (0 = all)");
+  cmd->add_flag("--quiet", o->quiet, "no progress and no summary (errors and warnings only)");
   cmd->callback([o] { run_report(*o); });
 }
 

@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <avln/graph/data/dataset.hpp>
 #include <avln/graph/io.hpp>
+#include <avln/graph/progress.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/error.hpp>
 #include <avln/planners/route_sampler.hpp>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <set>
@@ -37,6 +39,7 @@ struct SampleOptions {
   std::uint64_t seed = 0;
   long long first_path_id = 0;
   planners::RouteBounds bounds;
+  bool quiet = false;
 };
 
 std::vector<std::string> scans_of_r2r(const fs::path& file) { return graph::Dataset::load(file).scans(); }
@@ -79,17 +82,22 @@ void run_sample(SampleOptions o) {
   for (const auto& file : o.exclude) exclusions.add_file(file);
   const auto scans = graph::ScanSet::load(o.connectivity, names);
   const std::size_t count = o.count ? static_cast<std::size_t>(*o.count) : planners::kAllRoutes;
-  planners::RouteSamplerOptions options{o.bounds, o.seed, std::nullopt};
+  graph::Progress progress(std::cerr, graph::progress_style(stderr, o.quiet), "scan steps", 2 * names.size(),
+                           5.0);
+  planners::RouteSamplerOptions options{o.bounds, o.seed, std::nullopt,
+                                        [&](std::size_t done, std::size_t) { progress.update(done); }};
   if (!o.match.empty()) {
     const std::vector<fs::path> files(o.match.begin(), o.match.end());
     options.match = planners::RouteDistribution::load(files);
   }
   const auto sample = planners::sample_routes(scans, names, count, exclusions, options);
+  progress.finish(fmt::format("{} routes", sample.routes.size()));
   graph::write_text_file_atomic(o.out, planners::routes_json(scans, sample.routes, o.first_path_id));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (o.count && sample.short_of_request())
     std::fprintf(stderr, "avln: warning: %zu routes requested, the scans supply only %zu: wrote them all\n",
                  sample.requested, sample.available);
+  if (o.quiet) return;
   std::string matched = o.match.empty() ? "uniform" : "matching";
   for (const auto& file : o.match) matched += " " + fs::path(file).filename().string();
   std::printf("wrote %zu routes over %zu scans to %s (%zu excluded routes, %zu candidates, %s) in %.2f s\n",
@@ -156,6 +164,7 @@ void add_routes_command(CLI::App& app) {
   sample->add_option("--max-edges", o->bounds.max_edges, "most edges (6)");
   sample->add_option("--min-length", o->bounds.min_length, "shortest route in metres (5)");
   sample->add_option("--first-path-id", o->first_path_id, "path_id of the first route (0)");
+  sample->add_flag("--quiet", o->quiet, "no progress and no summary (errors and warnings only)");
   sample->add_option("--r2r", o->r2r, "R2R folder for presets (default: <connectivity>/../R2R)");
   sample
       ->add_option("--preset", o->preset,

@@ -134,6 +134,7 @@ struct ActiveCliOptions {
   std::size_t object_min_count = 5;
   int max_steps = 35;
   std::string variant = "auto";
+  bool quiet = false;
 };
 
 // "1,2,3,4" as lengths; throws avln::Error naming --curriculum for an entry that is not an integer.
@@ -221,20 +222,24 @@ void train_follower(const TrainCliOptions& o) {
   const std::size_t train_count = d.train_episodes.size();
   policy::FollowerTrainer trainer(follower, d.scans, *observations.features, d.train_episodes, t);
   d.check_validation(*observations.features, o.val);
-  std::printf(
-      "follower: %zu parameters, vocabulary %zu, features %d (%zu object words as %s + %d angle + %d graph), "
-      "%zu training episodes, %d thread(s)\n",
-      follower.parameter_count(), vocabulary->size(), config.feature_size, observations.objects->dim(),
-      std::string(enum_name(config.observations.view_encoding)).c_str(), config.angle_size,
-      config.observations.graph_size(), train_count, o.threads);
+  if (!o.quiet)
+    std::printf(
+        "follower: %zu parameters, vocabulary %zu, features %d (%zu object words as %s + %d angle + %d "
+        "graph), "
+        "%zu training episodes, %d thread(s)\n",
+        follower.parameter_count(), vocabulary->size(), config.feature_size, observations.objects->dim(),
+        std::string(enum_name(config.observations.view_encoding)).c_str(), config.angle_size,
+        config.observations.graph_size(), train_count, o.threads);
   const auto summary = policy::run_training(trainer, d.validation, d.validator(),
                                             {.dir = o.out,
                                              .iterations = o.iters,
                                              .validate_every = o.val_every,
                                              .resume = o.resume,
                                              .overwrite = o.overwrite,
-                                             .identity = identity(o, config, t)},
+                                             .identity = identity(o, config, t),
+                                             .progress_style = graph::progress_style(stdout, o.quiet)},
                                             std::cout);
+  if (o.quiet) return;
   std::printf("done: %lld iterations in %.1f s; best %s SR %.3f at iteration %lld (%s)\n", summary.iterations,
               summary.seconds, d.validation.empty() ? "-" : d.validation[0].name.c_str(),
               summary.best_success_rate, summary.best_iteration,
@@ -283,12 +288,13 @@ void train_active(const ActiveCliOptions& o) {
   json_list(id, o.val);
   id.raw(", ").key("variant").str(o.variant).raw(", ").key("follower").raw(config.to_json()).raw(", ");
   id.key("explorer").raw(explorer.to_json()).raw(", ").key("options").raw(t.to_json()).raw("}");
-  std::printf(
-      "active agent: %zu parameters (follower %s, explorer knowledge %d), features %d, %zu training "
-      "episodes, "
-      "curriculum %s, %lld iterations per stage, %d thread(s)\n",
-      agent.parameter_count(), o.follower.c_str(), explorer.knowledge, config.feature_size,
-      d.train_episodes.size(), o.curriculum.c_str(), o.iters, o.threads);
+  if (!o.quiet)
+    std::printf(
+        "active agent: %zu parameters (follower %s, explorer knowledge %d), features %d, %zu training "
+        "episodes, "
+        "curriculum %s, %lld iterations per stage, %d thread(s)\n",
+        agent.parameter_count(), o.follower.c_str(), explorer.knowledge, config.feature_size,
+        d.train_episodes.size(), o.curriculum.c_str(), o.iters, o.threads);
   const auto summaries = policy::run_curriculum(agent, encode, d.scans, *observations.features,
                                                 d.train_episodes, t, lengths, d.validation, d.validator(),
                                                 {.dir = o.out,
@@ -296,9 +302,10 @@ void train_active(const ActiveCliOptions& o) {
                                                  .validate_every = o.val_every,
                                                  .resume = o.resume,
                                                  .overwrite = o.overwrite,
-                                                 .identity = id.take()},
+                                                 .identity = id.take(),
+                                                 .progress_style = graph::progress_style(stdout, o.quiet)},
                                                 std::cout);
-  for (std::size_t i = 0; i < summaries.size(); ++i)
+  for (std::size_t i = 0; i < summaries.size() && !o.quiet; ++i)
     std::printf("done: stage S=%d, %lld iterations in %.1f s; best %s SR %.3f at iteration %lld\n",
                 lengths[i], summaries[i].iterations, summaries[i].seconds,
                 d.validation.empty() ? "-" : d.validation[0].name.c_str(), summaries[i].best_success_rate,
@@ -323,6 +330,7 @@ void add_active_command(CLI::App& train) {
   a->add_option("--seed", o->seed, "seed of the explorer's parameters, data order, dropout and sampling");
   a->add_flag("--resume", o->resume, "continue the run in --out");
   a->add_flag("--overwrite", o->overwrite, "replace a run in --out");
+  a->add_flag("--quiet", o->quiet, "no progress and no summary (errors only)");
   a->add_option("--feedback", o->feedback, "teacher | sample | mix")
       ->check(CLI::IsMember({"teacher", "sample", "mix"}));
   a->add_option("--ml-weight", o->ml_weight, "imitation weight in mix");
@@ -379,6 +387,7 @@ void add_train_command(CLI::App& app) {
   f->add_option("--seed", o->seed, "seed of parameters, data order, dropout and sampling");
   f->add_flag("--resume", o->resume, "continue the run in --out");
   f->add_flag("--overwrite", o->overwrite, "replace a run in --out");
+  f->add_flag("--quiet", o->quiet, "no progress and no summary (errors only)");
   f->add_option("--feedback", o->feedback, "teacher | sample | mix")
       ->check(CLI::IsMember({"teacher", "sample", "mix"}));
   f->add_option("--ml-weight", o->ml_weight, "imitation weight in mix");

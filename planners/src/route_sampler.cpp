@@ -212,6 +212,7 @@ RouteSample sample_routes(const graph::ScanSet& scans, std::span<const std::stri
     candidates.push_back(scan_candidates(scans.scan_at(it->second), scans.paths_at(it->second), b,
                                          exclusions.of_scan(name),
                                          options.match ? &*options.match : nullptr));
+    if (options.on_progress) options.on_progress(index.size(), 2 * scan_names.size());
   }
   RouteSample out;
   out.requested = count;
@@ -241,6 +242,7 @@ RouteSample sample_routes(const graph::ScanSet& scans, std::span<const std::stri
       matched_sample(candidates[k], quota[k], *options.match, b, rng, emit);
     else
       uniform_sample(candidates[k].pairs, quota[k], rng, emit);
+    if (options.on_progress) options.on_progress(index.size() + k + 1, 2 * index.size());
   }
   return out;
 }

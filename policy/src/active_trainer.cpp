@@ -487,8 +487,9 @@ std::vector<RunSummary> run_curriculum(
     identity.raw(", ").key("run").raw(run.identity).raw("}\n");
     stage.identity = identity.take();
     if (!start.empty()) agent = ActiveAgent::load(start, encode);
-    progress << "curriculum stage S=" << length << " in " << stage.dir.string() << ", from "
-             << (start.empty() ? std::string("the given agent") : start.string()) << "\n";
+    if (run.progress_style != graph::ProgressStyle::quiet)
+      progress << "curriculum stage S=" << length << " in " << stage.dir.string() << ", from "
+               << (start.empty() ? std::string("the given agent") : start.string()) << "\n";
     options.max_exploration_steps = length;
     ActiveTrainer trainer(agent, scans, observations, train, options);
     out.push_back(run_training(trainer, validation, validator, stage, progress));

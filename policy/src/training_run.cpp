@@ -44,12 +44,6 @@ void prepare_dir(const RunOptions& o) {
   if (!fs::exists(identity_file)) graph::write_text_file_atomic(identity_file, o.identity);
 }
 
-std::string duration(double seconds) {
-  const auto s = static_cast<long long>(seconds + 0.5);
-  return s >= 3600 ? fmt::format("{}h{:02}m", s / 3600, s / 60 % 60)
-                   : fmt::format("{}m{:02}s", s / 60, s % 60);
-}
-
 // Keeps the complete lines of log.jsonl up to `iteration` (those after it belong to iterations the
 // checkpoint does not hold; an unterminated last line is a report cut short), written atomically.
 void truncate_log(const fs::path& log, long long iteration) {
@@ -111,7 +105,8 @@ RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& vali
           avln::detail::number<Error>(avln::detail::field<Error>(obj, "success_rate", best_file.string(), ""),
                                       best_file.string(), "success_rate");
     }
-    progress << "resumed " << o.dir.string() << " at iteration " << trainer.iteration() << "\n";
+    if (o.progress_style != graph::ProgressStyle::quiet)
+      progress << "resumed " << o.dir.string() << " at iteration " << trainer.iteration() << "\n";
   } else {
     fs::remove(log_file);
   }
@@ -119,7 +114,8 @@ RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& vali
   auto last_report = start;
   long long reported_at = trainer.iteration();
   IterationLosses sum;
-  const long long first = trainer.iteration();
+  graph::Progress display(progress, o.progress_style, "iter", static_cast<std::size_t>(o.iterations), 0,
+                          static_cast<std::size_t>(trainer.iteration()));
   while (trainer.iteration() < o.iterations) {
     const auto losses = trainer.step();
     sum.imitation += losses.imitation;
@@ -136,8 +132,6 @@ RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& vali
     const double window = std::chrono::duration<double>(now - last_report).count();
     const auto n = static_cast<double>(it - reported_at);
     const double rate = n / std::max(window, 1e-9);
-    const double left =
-        static_cast<double>(o.iterations - it) / std::max(static_cast<double>(it - first) / elapsed, 1e-9);
     avln::detail::JsonWriter line;
     line.raw("{").key("iteration").num(it).raw(", ").key("imitation").num(sum.imitation / n).raw(", ");
     line.key("a2c").num(sum.a2c / n).raw(", ");
@@ -147,12 +141,10 @@ RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& vali
     }
     line.key("loss").num(sum.total / n).raw(", ");
     line.key("it_per_s").num(rate).raw(", ").key("elapsed_s").num(elapsed);
-    std::string text =
-        fmt::format("iter {}/{}  il {:.4f}  a2c {:.4f}", it, o.iterations, sum.imitation / n, sum.a2c / n);
+    std::string text = fmt::format("il {:.4f}  a2c {:.4f}", sum.imitation / n, sum.a2c / n);
     if (trainer.explores())
       text += fmt::format("  exp il {:.4f}  exp a2c {:.4f}", sum.exploration_imitation / n,
                           sum.exploration_a2c / n);
-    text += fmt::format("  {:.2f} it/s  left {}", rate, duration(left));
     if (validate) {
       line.raw(", ").key("val").raw("{");
       for (std::size_t v = 0; v < validation.size(); ++v) {
@@ -183,12 +175,17 @@ RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& vali
     line.raw("}\n");
     append_line(log_file, line.take());  // before the checkpoint: a resume truncates what it lacks
     if (validate) trainer.save_checkpoint(checkpoint);
-    progress << text << "\n" << std::flush;
+    // Validation results stay on screen; the other reports update the one progress line.
+    if (validate && o.progress_style == graph::ProgressStyle::line)
+      display.note(display.status(static_cast<std::size_t>(it), text));
+    else
+      display.update(static_cast<std::size_t>(it), text);
     sum = {};
     reported_at = it;
     last_report = std::chrono::steady_clock::now();
   }
   trainer.save_checkpoint(checkpoint);
+  display.finish();
   summary.iterations = trainer.iteration();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

@@ -65,6 +65,18 @@ TEST(TrainCli, RunScoresOneInstructionPerPathUnderEnvDropRules) {
   EXPECT_FALSE(std::filesystem::exists(out / "mp.json"));
 }
 
+TEST(TrainCli, QuietTrainsWithoutPrinting) {
+  const auto out = temp_dir("train_cli_quiet");
+  auto args = small_follower_args(out / "run", "1");
+  args.push_back("--quiet");
+  const auto t = run_cli(args);
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_EQ(t.out, "");
+  EXPECT_EQ(t.err, "");
+  EXPECT_TRUE(std::filesystem::exists(out / "run" / "best.pt"));
+  EXPECT_TRUE(std::filesystem::exists(out / "run" / "log.jsonl"));  // the log is written all the same
+}
+
 TEST(TrainCli, AFolderHoldingAnotherRunIsRefused) {
   const auto out = temp_dir("train_cli_other") / "run";
   ASSERT_EQ(run_cli(small_follower_args(out, "1")).exit_code, 0);

@@ -65,7 +65,8 @@ void append_bytes(std::string& out, const T& value) {
 }  // namespace
 
 std::size_t build_feature_cache(const std::filesystem::path& tsv, const std::filesystem::path& cache,
-                                std::size_t dim, FeatureType type) {
+                                std::size_t dim, FeatureType type,
+                                const std::function<void(std::size_t rows)>& on_row) {
   const std::string tsv_name = tsv.string();
   const std::filesystem::path partial = cache.string() + fmt::format(".partial-{}", ::getpid());
   std::ofstream out(partial, std::ios::binary | std::ios::trunc);
@@ -100,6 +101,7 @@ std::size_t build_feature_cache(const std::filesystem::path& tsv, const std::fil
       append_bytes(index, static_cast<std::uint32_t>(row.scan.size()));
       append_bytes(index, static_cast<std::uint32_t>(row.viewpoint.size()));
       index.append(row.scan).append(row.viewpoint);
+      if (on_row) on_row(first_line.size());
     });
     Header header{};
     std::memcpy(header.magic, kMagic, sizeof(kMagic));

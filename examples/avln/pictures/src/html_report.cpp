@@ -138,6 +138,7 @@ void write_report(const ReportInput& input, const std::filesystem::path& dir) {
         xml_escape(lower(episode.instr_id + " " + episode.scan + " " + episode.instruction)),
         xml_escape(episode.instr_id), xml_escape(episode.scan), badges,
         xml_escape(episode.instruction.empty() ? "(no instruction)" : episode.instruction), figures);
+    if (input.on_episode) input.on_episode(i + 1);
   }
   html += "</div>\n<button id=\"more\" type=\"button\">show more</button>\n<script>";
   html += report_assets::kScript;

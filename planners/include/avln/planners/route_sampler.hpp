@@ -26,6 +26,7 @@
 #include <avln/planners/route_distribution.hpp>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <span>
@@ -76,6 +77,8 @@ struct RouteSamplerOptions {
   std::uint64_t seed = 0;
   std::optional<RouteDistribution> match =
       std::nullopt;  // follow this distribution (see above); none: uniform
+  // Called after each scan's candidates and after each scan's draw: (steps done, 2 x scans).
+  std::function<void(std::size_t done, std::size_t total)> on_progress = {};
 };
 
 inline constexpr std::size_t kAllRoutes = std::numeric_limits<std::size_t>::max();

@@ -10,7 +10,7 @@
 //    "view_encoding": "bag" | "tied_words", "graph_features": false}
 // view_encoding: how a model turns a view's object words into its view vector: "bag", a learned
 // weighting of the word columns as they are; "tied_words", the area-weighted sum of the instruction
-// encoder's embeddings of the words (docs/agent.md 1.6). graph_features: planners::kGraphFeatureSize
+// encoder's embeddings of the words (docs/agent.md 1.7). graph_features: planners::kGraphFeatureSize
 // columns after the angle feature (planners/graph_features.hpp).
 #pragma once
 

@@ -12,6 +12,7 @@
 
 #include <avln/graph/data/dataset.hpp>
 #include <avln/graph/data/trajectory.hpp>
+#include <avln/graph/progress.hpp>
 #include <avln/policy/trainer.hpp>
 #include <filesystem>
 #include <functional>
@@ -44,6 +45,8 @@ struct RunOptions {
   bool resume = false;
   bool overwrite = false;
   std::string identity;  // JSON naming what defines the run (data, model, options), kept as run.json
+  // How `progress` shows the reports: log lines, one line rewritten in place (a terminal), or nothing.
+  graph::ProgressStyle progress_style = graph::ProgressStyle::log;
 };
 
 struct RunSummary {

@@ -18,6 +18,7 @@
 #include <avln/graph/features/observations.hpp>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <unordered_map>
 
@@ -29,9 +30,11 @@ inline constexpr std::uint32_t kFeatureCacheVersion = 1;
 
 // Streams the TSV into a cache at `cache` (written to a temporary file, then renamed). Throws graph::Error
 // naming the TSV and the item (line, viewpoint) on bad input, including a viewpoint listed twice and,
-// for float16, a value beyond +-65504. Returns the number of rows.
+// for float16, a value beyond +-65504. Returns the number of rows. `on_row`, when given, is called with
+// the number of rows stored so far after each row.
 std::size_t build_feature_cache(const std::filesystem::path& tsv, const std::filesystem::path& cache,
-                                std::size_t dim = 2048, FeatureType type = FeatureType::float32);
+                                std::size_t dim = 2048, FeatureType type = FeatureType::float32,
+                                const std::function<void(std::size_t rows)>& on_row = {});
 
 class FeatureCache : public Observations {
  public:

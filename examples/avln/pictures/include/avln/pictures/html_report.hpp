@@ -11,6 +11,7 @@
 #include <avln/graph/data/trajectory.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct ReportInput {
   std::vector<graph::Episode> episodes;  // the listed episodes, in order (each scored in every run)
   std::vector<ReportRun> runs;
   std::string subtitle;  // a line under the title (the episodes file, the id rules)
+  std::function<void(std::size_t episodes_done)> on_episode = {};  // after each episode's pictures
 };
 
 // Writes DIR/index.html and one SVG per run and episode under DIR/pictures/<run index>/ (the folder
