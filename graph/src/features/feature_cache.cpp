@@ -231,6 +231,13 @@ const unsigned char* FeatureCache::row_data(std::string_view scan, std::string_v
   return map_ + data_offset_ + found->second * kViewCount * dim_ * element_size(type_);
 }
 
+std::span<const float> FeatureCache::mapped_views(std::string_view scan, std::string_view viewpoint) const {
+  const unsigned char* data = row_data(scan, viewpoint);
+  if (type_ != FeatureType::float32) return {};
+  // The data offset (4096) and the row size (36 * D * 4 bytes) keep every row 4-byte aligned.
+  return {reinterpret_cast<const float*>(data), kViewCount * dim_};
+}
+
 void FeatureCache::copy_views(std::string_view scan, std::string_view viewpoint, std::span<float> out) const {
   const unsigned char* data = row_data(scan, viewpoint);
   if (out.size() != kViewCount * dim_)

@@ -51,6 +51,10 @@ class FeatureCache : public Observations {
   bool has(std::string_view scan, std::string_view viewpoint) const override;
   void copy_views(std::string_view scan, std::string_view viewpoint, std::span<float> out) const override;
 
+  // The mapped 36 x dim() values of a float32 cache, row-major, without a copy (valid as long as the
+  // cache); empty for a float16 cache. Throws graph::Error like copy_views when the viewpoint is absent.
+  std::span<const float> mapped_views(std::string_view scan, std::string_view viewpoint) const;
+
   FeatureType type() const noexcept { return type_; }
   std::size_t size() const noexcept { return rows_.size(); }
 
