@@ -81,3 +81,22 @@ if(TARGET examples_tests)
   set_tests_properties(examples.browser PROPERTIES LABELS examples TIMEOUT 300
                        SKIP_REGULAR_EXPRESSION "chromium not found in PATH")
 endif()
+
+# The Python bindings (python/, docs/python.md): their pytest suite (tests/python/, one ctest entry, as
+# for the C++ layers) and the installed modules. Needs python3-pytest and python3-numpy at configure time.
+if(AVLN_PYTHON_BUILT)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE python_test_deps
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(python_test_deps EQUAL 0)
+    add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                 --basetemp=${PROJECT_BINARY_DIR}/pytest-tmp ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python PROPERTIES LABELS python TIMEOUT 900
+                         ENVIRONMENT "PYTHONPATH=${AVLN_PYTHON_DIR};AVLN_DEFAULT_DATA=${AVLN_DEFAULT_DATA}")
+  else()
+    message(STATUS "Python binding tests: not run (needs python3-pytest and python3-numpy)")
+  endif()
+  add_test(NAME install.python
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPYTHON=${Python3_EXECUTABLE}
+                   -DPYTHON_DIR=${AVLN_PYTHON_INSTALL_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/python_test.cmake)
+  set_tests_properties(install.python PROPERTIES LABELS install TIMEOUT 300)
+endif()
