@@ -9,7 +9,7 @@ packages=(
   libtorch-dev libgloo-dev libopenblas0-openmp
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
   libsimdjson-dev nlohmann-json3-dev libcli11-dev libfmt-dev zlib1g-dev libcairo2-dev
-  python3 python3-networkx python3-numpy python3-torch hyperfine
+  python3 python3-dev pybind11-dev python3-pytest python3-networkx python3-numpy python3-torch hyperfine
   clang-format
 )
 missing=()
