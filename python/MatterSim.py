@@ -28,6 +28,16 @@ __version__ = '0.1-avln'
 
 ViewPoint = _avln.ViewPoint
 SimState = _avln.SimulatorState
+ViewPoint.point = property(lambda self: (self.x, self.y, self.z), doc='(x, y, z), the first release\'s name')
+
+
+def _empty_image(channels, dtype):
+    import numpy  # only when asked for: the simulator itself needs no numpy
+    return numpy.zeros((0, 0, channels), dtype=dtype)
+
+
+SimState.rgb = property(lambda self: _empty_image(3, 'uint8'), doc='empty (0, 0, 3) uint8: nothing is rendered')
+SimState.depth = property(lambda self: _empty_image(1, 'uint16'), doc='empty (0, 0, 1) uint16: nothing is rendered')
 
 # Scans and motion models shared by every Simulator of the process (EnvDrop builds one per batch slot).
 _scans = {}
@@ -43,8 +53,14 @@ def _scan(directory, scan_id):
     return scan
 
 
+_NUMBERS = (int, float)  # the scalar calls' fast path: plain Python numbers
+
+
 def _is_sequence(value):
-    return not isinstance(value, (str, bytes)) and hasattr(value, '__len__')
+    cls = type(value)
+    if cls is list or cls is tuple:
+        return True
+    return cls is not str and cls is not bytes and hasattr(value, '__len__')
 
 
 class Simulator:
@@ -67,7 +83,7 @@ class Simulator:
         self._initialized = False
         self._batched = True
         self._directory = None
-        self._slots = []  # per batch slot: [motion, avln.SimState, cached MatterSim state or None]
+        self._slots = []  # per batch slot: [motion, avln.SimState, cached state or None, MatterSimScan]
 
     # -- settings (before init / initialize) --------------------------------------------------------
     def setCameraResolution(self, width, height):
@@ -156,7 +172,7 @@ class Simulator:
         if motion is None:
             motion = _avln.DiscreteMotion(_scan(self._directory, scan_id), self._width, self._height, self._vfov,
                                           self._restricted)
-            _motions[key] = motion
+            motion = _motions[key] = (motion, _avln.MatterSimScan(motion))
         return motion
 
     def _check_initialized(self, call):
@@ -164,17 +180,18 @@ class Simulator:
             raise avln.error('MatterSim', call, 'call initialize() (or init()) first')
 
     def _batch_arguments(self, call, *columns):
-        if all(_is_sequence(c) for c in columns):
-            columns = [list(c) for c in columns]
-            if any(len(c) != self._batch_size for c in columns):
+        sequences = [_is_sequence(c) for c in columns]
+        if all(sequences):
+            n = self._batch_size
+            if any(len(c) != n for c in columns):
                 raise avln.error('MatterSim', call, 'every argument must have batchSize (%d) entries, got %s' %
-                                 (self._batch_size, ', '.join(str(len(c)) for c in columns)))
+                                 (n, ', '.join(str(len(c)) for c in columns)))
             return True, columns
-        if any(_is_sequence(c) for c in columns):
+        if any(sequences):
             raise avln.error('MatterSim', call, 'give either single values or one sequence per argument')
         if self._batch_size != 1:
             raise avln.error('MatterSim', call, 'single values need batchSize 1 (it is %d)' % self._batch_size)
-        return False, [[c] for c in columns]
+        return False, [(c,) for c in columns]
 
     def newEpisode(self, scanId, viewpointId, heading=0.0, elevation=0.0):
         """Starts episodes: one (scalars) or batchSize (sequences). Headings in radians, clockwise from +y;
@@ -184,8 +201,8 @@ class Simulator:
             'newEpisode', scanId, viewpointId, heading, elevation)
         slots = []
         for scan_id, viewpoint, h, e in zip(scans, viewpoints, headings, elevations):
-            motion = self._motion(scan_id)
-            slots.append([motion, motion.new_episode(viewpoint, h, e), None])
+            motion, states = self._motion(scan_id)
+            slots.append([motion, motion.new_episode(viewpoint, h, e), None, states])
         self._slots = slots
 
     def newRandomEpisode(self, scanIds):
@@ -208,6 +225,19 @@ class Simulator:
     def makeAction(self, index, heading, elevation):
         """Moves to navigableLocations[index] (0 stays), then turns by the sign of heading and elevation
         (30 degrees each), for one episode (scalars) or each of the batch (sequences)."""
+        slots = self._slots
+        if len(slots) == 1 and type(index) is int and type(heading) in _NUMBERS and type(elevation) in _NUMBERS:
+            slot = slots[0]  # the first release's scalar call (only possible after newEpisode)
+            slot[1] = slot[0].make_action(slot[1], index, heading, elevation)
+            slot[2] = None
+            return
+        n = len(slots)
+        if (type(index) is list and type(heading) is list and type(elevation) is list and len(index) == n
+                and len(heading) == n and len(elevation) == n and n == self._batch_size):
+            for slot, i, h, e in zip(slots, index, heading, elevation):  # the batched call with lists
+                slot[1] = slot[0].make_action(slot[1], i, h, e)
+                slot[2] = None
+            return
         self._check_initialized('makeAction')
         if not self._slots:
             raise avln.error('MatterSim', 'makeAction', 'call newEpisode() first')
@@ -218,13 +248,18 @@ class Simulator:
 
     def getState(self):
         """The state (first release) or the list of batchSize states (later releases)."""
+        if not self._batched and self._slots:
+            slot = self._slots[0]
+            if slot[2] is None:
+                slot[2] = slot[3].state(slot[1])
+            return slot[2]
         self._check_initialized('getState')
         if not self._slots:
             raise avln.error('MatterSim', 'getState', 'call newEpisode() first')
         states = []
         for slot in self._slots:
             if slot[2] is None:
-                slot[2] = slot[0].mattersim_state(slot[1])
+                slot[2] = slot[3].state(slot[1])
             states.append(slot[2])
         return states if self._batched else states[0]
 

@@ -15,51 +15,89 @@ namespace avln::python {
 
 namespace {
 
-// MatterSim's ViewPoint: a location with its angles relative to the camera. Positions are the
-// simulator's float32 values.
-struct ViewPoint {
-  std::string viewpointId;
-  unsigned ix = 0;
-  double x = 0, y = 0, z = 0;
-  double rel_heading = 0, rel_elevation = 0, rel_distance = 0;
-};
+// MatterSim's ViewPoint and SimState as struct sequences (named tuples made in C): built with a few C
+// calls and read through plain member descriptors, as fast as the attributes of a Python object, which
+// matters because environment code reads them many times per step. Their types are made once, at import.
+PyStructSequence_Field viewpoint_fields[] = {
+    {"viewpointId", "viewpoint id"},
+    {"ix", "index in the connectivity file"},
+    {"x", "position (float32 value), metres"},
+    {"y", nullptr},
+    {"z", nullptr},
+    {"rel_heading", "heading relative to the camera, (-pi, pi], positive to the right"},
+    {"rel_elevation", "elevation relative to the camera"},
+    {"rel_distance", "distance, metres"},
+    {nullptr, nullptr}};
+PyStructSequence_Desc viewpoint_desc = {"MatterSim.ViewPoint", "MatterSim's ViewPoint.", viewpoint_fields, 8};
+PyStructSequence_Field state_fields[] = {{"scanId", nullptr},
+                                         {"step", "makeAction calls since newEpisode"},
+                                         {"location", "the current ViewPoint (zero relative angles)"},
+                                         {"heading", "snapped, [0, 2pi)"},
+                                         {"elevation", "snapped: -pi/6, 0 or pi/6"},
+                                         {"viewIndex", "12 * elevation row + heading step"},
+                                         {"navigableLocations", "list of ViewPoint, the current one first"},
+                                         {nullptr, nullptr}};
+PyStructSequence_Desc state_desc = {"MatterSim.SimState", "MatterSim's SimState, without images.",
+                                    state_fields, 7};
 
-// MatterSim's SimState without images: built once per state, so that its lists are not rebuilt on
-// every attribute access.
-struct State {
-  std::string scanId;
-  int step = 0;
-  py::object location;
-  double heading = 0, elevation = 0;
-  int viewIndex = 0;
-  py::list navigableLocations;
-};
+PyTypeObject* viewpoint_type = nullptr;
+PyTypeObject* state_type = nullptr;
 
-ViewPoint view_point(const graph::Scan& scan, const graph::NavigableLocation& loc) {
-  const auto& p = scan.position_f32(loc.viewpoint);
-  return {scan.viewpoint_id(loc.viewpoint),
-          loc.viewpoint,
-          p.x(),
-          p.y(),
-          p.z(),
-          loc.rel_heading,
-          loc.rel_elevation,
-          loc.rel_distance};
+// Sets item i of a struct sequence, stealing the reference.
+void set_item(PyObject* seq, Py_ssize_t i, py::object value) {
+  PyStructSequence_SetItem(seq, i, value.release().ptr());
 }
 
-State mattersim_state(const graph::DiscreteMotion& motion, const graph::SimState& s) {
-  const graph::Scan& scan = motion.scan();
-  State out;
-  out.scanId = scan.name();
-  out.step = s.step;
-  out.heading = s.heading;
-  out.elevation = s.elevation;
-  out.viewIndex = s.view_index;
-  const auto nav = motion.navigable(s);
-  for (const auto& loc : nav) out.navigableLocations.append(py::cast(view_point(scan, loc)));
-  out.location = out.navigableLocations[0];  // entry 0: the current viewpoint, zero relative angles
-  return out;
+py::object new_struct(PyTypeObject* type) {
+  PyObject* obj = PyStructSequence_New(type);
+  if (!obj) throw py::error_already_set();
+  return py::reinterpret_steal<py::object>(obj);
 }
+
+// The MatterSim view of one scan's motion model: the viewpoint ids as Python strings made once.
+class MatterSimScan {
+ public:
+  explicit MatterSimScan(const graph::DiscreteMotion& motion)
+      : motion_(&motion), name_(motion.scan().name()) {
+    const graph::Scan& scan = motion.scan();
+    ids_.reserve(scan.size());
+    for (graph::VertexId v = 0; v < scan.size(); ++v) ids_.emplace_back(scan.viewpoint_id(v));
+  }
+
+  py::object state(const graph::SimState& s) const {
+    const auto nav = motion_->navigable(s);
+    py::list locations(nav.size());
+    for (std::size_t i = 0; i < nav.size(); ++i) locations[i] = view_point(nav[i]);
+    py::object out = new_struct(state_type);
+    set_item(out.ptr(), 0, name_);
+    set_item(out.ptr(), 1, py::int_(s.step));
+    set_item(out.ptr(), 2, locations[0]);
+    set_item(out.ptr(), 3, py::float_(s.heading));
+    set_item(out.ptr(), 4, py::float_(s.elevation));
+    set_item(out.ptr(), 5, py::int_(s.view_index));
+    set_item(out.ptr(), 6, std::move(locations));
+    return out;
+  }
+
+  py::object view_point(const graph::NavigableLocation& loc) const {
+    const auto& p = motion_->scan().position_f32(loc.viewpoint);
+    py::object out = new_struct(viewpoint_type);
+    set_item(out.ptr(), 0, ids_[loc.viewpoint]);
+    set_item(out.ptr(), 1, py::int_(loc.viewpoint));
+    set_item(out.ptr(), 2, py::float_(p.x()));
+    set_item(out.ptr(), 3, py::float_(p.y()));
+    set_item(out.ptr(), 4, py::float_(p.z()));
+    set_item(out.ptr(), 5, py::float_(loc.rel_heading));
+    set_item(out.ptr(), 6, py::float_(loc.rel_elevation));
+    set_item(out.ptr(), 7, py::float_(loc.rel_distance));
+    return out;
+  }
+
+ private:
+  const graph::DiscreteMotion* motion_;
+  py::str name_;
+  std::vector<py::str> ids_;
+};
 
 }  // namespace
 
@@ -81,46 +119,15 @@ void bind_mattersim(py::module_& m) {
       .def_readonly("rel_elevation", &graph::NavigableLocation::rel_elevation)
       .def_readonly("rel_distance", &graph::NavigableLocation::rel_distance);
 
-  py::class_<ViewPoint>(m, "ViewPoint",
-                        "MatterSim's ViewPoint (navigableLocations entries and state.location).")
-      .def_readonly("viewpointId", &ViewPoint::viewpointId)
-      .def_readonly("ix", &ViewPoint::ix)
-      .def_readonly("x", &ViewPoint::x)
-      .def_readonly("y", &ViewPoint::y)
-      .def_readonly("z", &ViewPoint::z)
-      .def_property_readonly(
-          "point", [](const ViewPoint& v) { return py::make_tuple(v.x, v.y, v.z); },
-          "(x, y, z): the first release's name for the position.")
-      .def_readonly("rel_heading", &ViewPoint::rel_heading)
-      .def_readonly("rel_elevation", &ViewPoint::rel_elevation)
-      .def_readonly("rel_distance", &ViewPoint::rel_distance)
-      .def("__repr__", [](const ViewPoint& v) {
-        return fmt::format("<MatterSim.ViewPoint {} ix {}>", v.viewpointId, v.ix);
-      });
-  py::class_<State>(m, "SimulatorState", "MatterSim's SimState; rgb and depth are empty (no rendering).")
-      .def_readonly("scanId", &State::scanId)
-      .def_readonly("step", &State::step)
-      .def_readonly("location", &State::location)
-      .def_readonly("heading", &State::heading)
-      .def_readonly("elevation", &State::elevation)
-      .def_readonly("viewIndex", &State::viewIndex)
-      .def_readonly("navigableLocations", &State::navigableLocations)
-      .def_property_readonly(
-          "rgb",
-          [](const State&) {
-            return py::array_t<std::uint8_t>({0, 0, 3});
-          },
-          "An empty (0, 0, 3) uint8 array: nothing is rendered.")
-      .def_property_readonly(
-          "depth",
-          [](const State&) {
-            return py::array_t<std::uint16_t>({0, 0, 1});
-          },
-          "An empty (0, 0, 1) uint16 array: nothing is rendered.")
-      .def("__repr__", [](const State& s) {
-        return fmt::format("<MatterSim.SimState {} {} view {} step {}>", s.scanId,
-                           s.location.attr("viewpointId").cast<std::string>(), s.viewIndex, s.step);
-      });
+  viewpoint_type = PyStructSequence_NewType(&viewpoint_desc);
+  state_type = PyStructSequence_NewType(&state_desc);
+  if (!viewpoint_type || !state_type) throw py::error_already_set();
+  m.attr("ViewPoint") = py::reinterpret_borrow<py::object>(reinterpret_cast<PyObject*>(viewpoint_type));
+  m.attr("SimulatorState") = py::reinterpret_borrow<py::object>(reinterpret_cast<PyObject*>(state_type));
+  py::class_<MatterSimScan>(m, "MatterSimScan", "MatterSim's states of one scan's DiscreteMotion.")
+      .def(py::init<const graph::DiscreteMotion&>(), py::arg("motion"), py::keep_alive<1, 2>())
+      .def("state", &MatterSimScan::state, py::arg("state"),
+           "The state as MatterSim's getState() gives it (scanId, location, navigableLocations, ...).");
 
   py::class_<graph::DiscreteMotion>(
       m, "DiscreteMotion", "MatterSim's discretized-view motion on one scan (docs/conventions.md 2).")
@@ -145,9 +152,7 @@ void bind_mattersim(py::module_& m) {
           py::arg("viewpoint"), py::arg("heading"), py::arg("elevation"))
       .def("navigable", &graph::DiscreteMotion::navigable, py::arg("state"))
       .def("make_action", &graph::DiscreteMotion::make_action, py::arg("state"), py::arg("index"),
-           py::arg("heading"), py::arg("elevation"))
-      .def("mattersim_state", &mattersim_state, py::arg("state"),
-           "The state as MatterSim's getState() gives it (scanId, location, navigableLocations, ...).");
+           py::arg("heading"), py::arg("elevation"));
 }
 
 }  // namespace avln::python

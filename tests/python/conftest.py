@@ -13,6 +13,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / 'bench' / 'python'))  # vln_envs.py, the environment loops
 
 import avln  # noqa: E402
+from vln_envs import AvlnGraphs  # noqa: E402,F401  (the tests' graphs)
 
 
 def _data_dir():
@@ -65,20 +66,3 @@ def r2r_episodes(path):
             items.append({'instr_id': '%s_%d' % (item['path_id'], j), 'scan': item['scan'], 'path': item['path'],
                           'heading': item['heading']})
     return items
-
-
-class AvlnGraphs:
-    """What the environment loops ask of the graphs (shortest paths, positions), from avln."""
-
-    def __init__(self, scans):
-        self.scans = scans
-        self._paths = {}
-
-    def path(self, scan, a, b):
-        paths = self._paths.get(scan)
-        if paths is None:
-            paths = self._paths[scan] = self.scans.paths(scan)
-        return paths.path(a, b)
-
-    def position(self, scan, viewpoint):
-        return self.scans[scan].position(viewpoint)

@@ -12,7 +12,9 @@ MatterSim's Python API (avln's drop-in, or the networkx-based peer nx_sim.py). S
 * shortest_agent(env): MP's ShortestAgent rollout; envdrop_teacher(env): EnvDrop's teacher-forced rollout
   moving to candidates by make_equiv_action (tilt, turn right, move).
 """
+import json
 import math
+import os
 
 
 def new_simulator(MatterSim, connectivity, generation, batch_size=1):
@@ -319,3 +321,49 @@ def make_equiv_action(env, i, ob, action, traj):
         take_action('right')
     assert select_candidate['viewpointId'] == env.state(i).navigableLocations[select_candidate['idx']].viewpointId
     take_action(select_candidate['idx'])
+
+
+class AvlnGraphs:
+    """What the loops ask of the graphs (shortest paths, positions), from an avln.ScanSet."""
+
+    def __init__(self, scans):
+        self.scans = scans
+        self._paths = {}
+
+    def path(self, scan, a, b):
+        paths = self._paths.get(scan)
+        if paths is None:
+            paths = self._paths[scan] = self.scans.paths(scan)
+        return paths.path(a, b)
+
+    def position(self, scan, viewpoint):
+        return self.scans[scan].position(viewpoint)
+
+
+class NxGraphs:
+    """The same from networkx, as MP's env.py holds them: the R2R utilities' graphs, all-pairs paths."""
+
+    def __init__(self, connectivity, scans):
+        import networkx as nx
+        self.graphs, self.positions = {}, {}
+        for scan in scans:
+            with open(os.path.join(connectivity, '%s_connectivity.json' % scan)) as f:
+                data = json.load(f)
+            G = nx.Graph()
+            positions = {}
+            for i, item in enumerate(data):
+                if item['included']:
+                    positions[item['image_id']] = (item['pose'][3], item['pose'][7], item['pose'][11])
+                    for j, conn in enumerate(item['unobstructed']):
+                        if conn and data[j]['included']:
+                            p, q = item['pose'], data[j]['pose']
+                            G.add_edge(item['image_id'], data[j]['image_id'],
+                                       weight=((p[3] - q[3]) ** 2 + (p[7] - q[7]) ** 2 + (p[11] - q[11]) ** 2) ** 0.5)
+            self.graphs[scan], self.positions[scan] = G, positions
+        self.paths = {scan: dict(nx.all_pairs_dijkstra_path(G)) for scan, G in self.graphs.items()}
+
+    def path(self, scan, a, b):
+        return self.paths[scan][a][b]
+
+    def position(self, scan, viewpoint):
+        return self.positions[scan][viewpoint]
