@@ -1,5 +1,5 @@
 """Fixtures of the Python binding tests (run by ctest as `python`): the real data through AVLN_DATA
-(else AVLN_DEFAULT_DATA, which ctest sets to ../shared/data beside the checkout; tests that need it skip
+(else AVLN_DEFAULT_DATA, which ctest sets to the default of tests/CMakeLists.txt; tests that need it skip
 when it is absent) and a small synthetic world generated once per session."""
 import gzip
 import json
