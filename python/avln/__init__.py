@@ -20,7 +20,7 @@ __all__ = [
     'NavigableLocation', 'Navigator', 'ObjectObservations', 'ObservationFeatures', 'ObservationSource',
     'Observations', 'Scan', 'ScanSet', 'ShortestPaths', 'SimState', 'StepObservation', 'angle_feature',
     'candidates', 'evaluate', 'load_episodes', 'load_scans', 'mp_teacher_action', 'normalize_heading',
-    'panorama_candidates', 'sample_routes', 'synthesize', 'view_elevation', 'view_heading', 'view_index',
+    'panorama_candidates', 'run_baseline', 'sample_routes', 'synthesize', 'view_elevation', 'view_heading', 'view_index',
 ]
 
 
@@ -135,6 +135,15 @@ class Evaluation:
         self.warnings = out['warnings']
         self.scores = out['scores']
         return out['summary'], out['scores']
+
+
+def run_baseline(kind, scans, episodes, seed=0):
+    """MP's 'stop', 'shortest' or 'random' agent (docs/conventions.md 5) on the episodes (a list of
+    avln.Episode, or sources as load_episodes takes them); official-format results. The shortest agent
+    reproduces the official trajectories; the random one uses avln's seeded generator."""
+    if isinstance(episodes, (Dataset, str, os.PathLike)):
+        episodes = load_episodes(episodes)
+    return _avln.run_baseline(kind, scans, list(episodes), seed)
 
 
 def sample_routes(scans, scan_names=None, count=None, exclude=(), seed=0, min_edges=4, max_edges=6,

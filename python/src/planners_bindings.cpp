@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <avln/planners/baseline_agents.hpp>
 #include <avln/planners/error.hpp>
 #include <avln/planners/navigator.hpp>
 #include <avln/planners/observation_features.hpp>
@@ -208,6 +209,19 @@ void bind_planners(py::module_& m) {
       py::arg("first_path_id") = 0,
       "R2R-protocol routes: (R2R-format JSON text, candidate routes available).");
 
+  m.def(
+      "run_baseline",
+      [](const std::string& kind, const graph::ScanSet& scans, const std::vector<graph::Episode>& episodes,
+         std::uint64_t seed) {
+        const auto parsed = avln::parse_enum<planners::BaselineKind>(kind);
+        if (!parsed)
+          throw planners::Error(
+              "baseline", "agent " + kind,
+              "unknown agent (expected " + avln::enum_choices<planners::BaselineKind>() + ")");
+        return results_list(planners::run_baseline(*parsed, scans, episodes, seed));
+      },
+      py::arg("kind"), py::arg("scans"), py::arg("episodes"), py::arg("seed") = 0,
+      "MP's stop, shortest or random agent on the motion model (docs/conventions.md 5); official results.");
   m.def(
       "mp_teacher_action",
       [](const graph::ScanSet& scans, const graph::DiscreteMotion& sim, const graph::SimState& state,

@@ -69,3 +69,15 @@ def test_synthetic_shortest_paths_score_one(world, world_scans):
     summary = avln.evaluate(world_scans, split, results, variant='envdrop')
     assert summary['success_rate'] == 1 and summary['spl'] == pytest.approx(1)
     assert summary['ndtw'] == pytest.approx(1) and summary['num_scored'] == len(results)
+
+
+def test_shortest_baseline_is_the_official_file(data, real_scans):
+    split = data / 'R2R' / 'R2R_val_seen.json'
+    results = avln.run_baseline('shortest', real_scans, split)
+    reference = read_json(data / 'reference' / 'val_seen' / 'shortest_agent.json.gz')
+    ours = {r['instr_id']: [list(e) for e in r['trajectory']] for r in results}
+    assert ours == {r['instr_id']: r['trajectory'] for r in reference}
+    summary = avln.evaluate(real_scans, split, results)
+    assert summary == pytest.approx(read_json(data / 'reference' / 'val_seen' / 'metrics_shortest_mp.json'))
+    with pytest.raises(avln.Error, match='unknown agent'):
+        avln.run_baseline('best', real_scans, split)

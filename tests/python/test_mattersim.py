@@ -154,6 +154,34 @@ def test_envdrop_loop_matches_the_navigator_and_the_candidates(world, world_scan
 
 
 @pytest.mark.parametrize('generation', GENERATIONS)
+def test_shortest_agent_loop_matches_the_baseline(world, world_scans, generation):
+    """MP's ShortestAgent over MatterSim on the synthetic world gives avln's shortest-path baseline (the
+    one that reproduces the official file), and its Python teacher is avln's MP teacher at every step."""
+    split = world[0] / 'R2R' / 'R2R_train.json'
+    episodes = r2r_episodes(split)
+    env = vln_envs.R2RBatch(MatterSim, str(world[0] / 'connectivity'), episodes, AvlnGraphs(world_scans), 16,
+                            generation, candidates=False)
+    teacher, checked = env._shortest_path_action, []
+
+    def checked_teacher(state, goal):  # the loop's teacher against avln's, state by state
+        motion = avln.DiscreteMotion(world_scans[state.scanId])
+        s = motion.new_episode(state.location.viewpointId, state.heading, state.elevation)
+        assert avln.mp_teacher_action(world_scans, motion, s, goal) == teacher(state, goal)
+        checked.append(1)
+        return teacher(state, goal)
+
+    env._shortest_path_action = checked_teacher
+    results, _ = vln_envs.shortest_agent(env, (len(episodes) + 15) // 16)
+    ours = {}
+    for r in results:
+        ours.setdefault(r['instr_id'], r['trajectory'])
+    baseline = avln.run_baseline('shortest', world_scans, split)
+    assert len(ours) == len(baseline) == len(episodes) and len(checked) > len(episodes)
+    for item in baseline:
+        assert ours[item['instr_id']] == item['trajectory'], item['instr_id']
+
+
+@pytest.mark.parametrize('generation', GENERATIONS)
 def test_shortest_agent_reproduces_the_official_trajectories(data, real_scans, generation):
     """MP's ShortestAgent over MatterSim (turn-then-move teacher, EnvDrop candidates computed at every
     step) gives reference/val_seen/shortest_agent.json.gz exactly: viewpoints, headings, elevations."""
