@@ -20,3 +20,9 @@ for peer in "$here"/python/*_peer.py; do
   echo "== $(basename "$peer")"
   /usr/bin/python3 "$peer" "$data"
 done
+if [ -d "$build/python/avln" ]; then
+  for generation in scalar batch; do
+    echo "== mattersim_bench.py --generation $generation (avln's MatterSim against nx_sim.py)"
+    /usr/bin/python3 "$here/python/mattersim_bench.py" "$data" --build "$build" --generation "$generation"
+  done
+fi
