@@ -188,7 +188,7 @@ def test_shortest_agent_reproduces_the_official_trajectories(data, real_scans, g
     episodes = r2r_episodes(data / 'R2R' / 'R2R_val_seen.json')
     batch_size = 64
     env = vln_envs.R2RBatch(MatterSim, str(data / 'connectivity'), episodes, AvlnGraphs(real_scans), batch_size,
-                            generation, candidates=(generation == 'scalar'))
+                            generation)
     results, _ = vln_envs.shortest_agent(env, (len(episodes) + batch_size - 1) // batch_size)
     ours = {}
     for r in results:
