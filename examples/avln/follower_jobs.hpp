@@ -19,17 +19,17 @@ struct TrainCliOptions {
   int batch = 16;
   std::uint64_t seed = 1;
   bool resume = false, overwrite = false;
-  std::string feedback = "mix";
+  std::string feedback = "teacher";  // mix lost SR at the budgets measured (docs/results.md)
   double ml_weight = 0.2;
   std::string reward = "paper";
-  double lr = 1e-3;
+  double lr = 3e-4;
   long long val_every = 200;
   int threads = 1;
   int hidden = 256, embedding = 128;
   std::size_t min_count = 5, object_min_count = 5;
   bool quiet = false;                 // no progress, no summary lines
   std::string view_encoding = "bag";  // policy::ViewEncoding name
-  bool graph_features = false;
+  bool graph_features = true;
   double feature_dropout = 0.4, environment_dropout = 0.0;
   int max_steps = 35;
   std::string variant = "auto";  // validation id rules (evaluation::resolve_variant)

@@ -336,7 +336,7 @@ void add_active_command(CLI::App& train) {
   a->add_option("--ml-weight", o->ml_weight, "imitation weight in mix");
   a->add_option("--reward", o->reward, "paper | envdrop (navigation reward)")
       ->check(CLI::IsMember({"paper", "envdrop"}));
-  a->add_option("--lr", o->lr, "Adam learning rate (default 1e-3, policy::kDefaultLearningRate)");
+  a->add_option("--lr", o->lr, "Adam learning rate (default 3e-4, policy::kDefaultLearningRate)");
   a->add_option("--val-every", o->val_every, "iterations between validations")->check(CLI::PositiveNumber);
   a->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
   a->add_option(
@@ -392,7 +392,7 @@ void add_train_command(CLI::App& app) {
       ->check(CLI::IsMember({"teacher", "sample", "mix"}));
   f->add_option("--ml-weight", o->ml_weight, "imitation weight in mix");
   f->add_option("--reward", o->reward, "paper | envdrop")->check(CLI::IsMember({"paper", "envdrop"}));
-  f->add_option("--lr", o->lr, "Adam learning rate (default 1e-3, policy::kDefaultLearningRate)");
+  f->add_option("--lr", o->lr, "Adam learning rate (default 3e-4, policy::kDefaultLearningRate)");
   f->add_option("--val-every", o->val_every, "iterations between validations")->check(CLI::PositiveNumber);
   f->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
   f->add_option("--hidden", o->hidden, "decoder hidden size (even)");
@@ -403,8 +403,9 @@ void add_train_command(CLI::App& app) {
        "--view-encoding", o->view_encoding,
        "bag (object-word columns as they are) | tied_words (the instruction embeddings of the words)")
       ->check(CLI::IsMember({"bag", "tied_words"}));
-  f->add_flag("--graph-features", o->graph_features,
-              "give each candidate its step length, height change, onward neighbours and visited flag");
+  f->add_flag("--graph-features,!--no-graph-features", o->graph_features,
+              "give each candidate its step length, height change, onward neighbours and visited flag "
+              "(default on)");
   f->add_option("--feature-dropout", o->feature_dropout, "dropout of the view vectors' visual columns")
       ->check(CLI::Range(0.0, 0.99));
   f->add_option("--env-dropout", o->environment_dropout,

@@ -13,7 +13,9 @@ namespace avln::policy {
 namespace detail {
 
 ExplorerNetImpl::ExplorerNetImpl(const FollowerConfig& f, const ExplorerConfig& e) : kind(e.kind) {
-  const int h = f.hidden, features = f.feature_size, k = e.knowledge, visual = f.feature_size - f.angle_size;
+  // The knowledge residual changes the visual columns only (not the angle and graph ones).
+  const int h = f.hidden, features = f.feature_size, k = e.knowledge,
+            visual = f.feature_size - f.angle_size - f.observations.graph_size();
   auto linear = [](int in, int out) {
     return torch::nn::Linear(torch::nn::LinearOptions(in, out).bias(false));
   };
@@ -295,12 +297,11 @@ ActiveAgent::ActiveAgent(Follower follower, ExplorerConfig explorer, std::uint64
     : impl_(std::make_unique<Impl>(Impl{std::move(follower), explorer, nullptr, nullptr, {}})) {
   check_config(explorer);
   const auto& f = impl_->follower.config();
-  // The explorer reads raw feature rows as its own; other view encodings are not wired into it yet.
-  if (f.observations.view_encoding != ViewEncoding::bag || f.observations.graph_features)
+  // The explorer reads raw feature rows as its own; tied words are not wired into it yet.
+  if (f.observations.view_encoding != ViewEncoding::bag)
     throw Error("", "follower observations",
-                "the active agent needs the bag view encoding without graph features (this follower has " +
-                    std::string(enum_name(f.observations.view_encoding)) +
-                    (f.observations.graph_features ? " with graph features)" : ")"));
+                "the active agent needs the bag view encoding (this follower has " +
+                    std::string(enum_name(f.observations.view_encoding)) + ")");
   impl_->net = detail::with_seeded_global_generator(seed, [&] { return detail::ExplorerNet(f, explorer); });
   if (explorer.kind == ExplorerKind::released) {  // the released explorer starts as the follower's decoder
     const torch::NoGradGuard no_grad;
@@ -539,7 +540,8 @@ void ActiveAgent::fold(std::span<const planners::DirectionEnd> ends,
     knowledge.push_back(m.config.kind == ExplorerKind::paper ? s.h_kw : s.h_ep);
   }
   const auto residuals = m.net->knowledge_residual(torch::stack(knowledge));
-  const auto angle = torch::zeros({m.follower.config().angle_size});
+  const auto& config = m.follower.config();
+  const auto angle = torch::zeros({config.angle_size + config.observations.graph_size()});
   for (std::size_t j = 0; j < ends.size(); ++j) {
     auto& s = m.slots[ends[j].slot];
     const auto direction = static_cast<std::size_t>(s.direction);

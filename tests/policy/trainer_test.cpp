@@ -138,8 +138,8 @@ TEST(Trainer, OptionsJsonNamesItsEnumsAndRejectsUnknownOnes) {
 }
 
 TEST(Trainer, TheDefaultLearningRateIsTheCliOne) {
-  EXPECT_EQ(TrainOptions{}.learning_rate, 1e-3);
-  EXPECT_EQ(kDefaultLearningRate, 1e-3);
+  EXPECT_EQ(TrainOptions{}.learning_rate, kDefaultLearningRate);
+  EXPECT_EQ(kDefaultLearningRate, 3e-4);
 }
 
 class TrainerCheckpoint : public ::testing::Test {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <avln/graph/io.hpp>
+#include <avln/planners/active_navigator.hpp>
 #include <avln/planners/navigator.hpp>
 #include <avln/policy/active_agent.hpp>
 #include <avln/policy/error.hpp>
@@ -86,6 +87,41 @@ TEST(ViewEncoding, TiedWordsWithHashedDimensionsIsAnError) {
   auto json = s.to_json();
   json.replace(json.find("\"bag\""), 5, "\"tied_words\"");
   EXPECT_THROW(ObservationSpec::from_json(json, "m.pt"), Error);
+}
+
+// The active agent over a follower with graph features: both explorers explore, fold and finish, and a
+// fold changes only the explored direction's logit.
+TEST(ViewEncoding, TheActiveAgentExploresWithGraphFeatures) {
+  const auto& w = test::policy_world();
+  auto spec = w.spec;
+  spec.graph_features = true;
+  const auto observations = build_observations(spec, w.dir / "BBox", w.scans);
+  auto c = test::small_config(w);
+  c.observations = spec;
+  c.feature_size = observations.features->feature_size();
+  struct Folds : planners::ActiveNavigatorVisitor {
+    std::size_t count = 0;
+    void on_fold(std::span<const planners::DirectionEnd> ends, std::span<const planners::Logits> before,
+                 std::span<const planners::Logits> after) override {
+      for (std::size_t j = 0; j < ends.size(); ++j, ++count)
+        for (Eigen::Index k = 0; k < before[j].size(); ++k)
+          if (k != ends[j].direction) {
+            EXPECT_EQ(after[j][k], before[j][k]);
+          }
+    }
+  };
+  for (const auto kind : {ExplorerKind::paper, ExplorerKind::released}) {
+    ActiveAgent agent(Follower(c, test::encoder(w), 2), {.kind = kind, .knowledge = 12}, 1);
+    planners::ActiveOptions options;
+    options.gate = planners::ExplorationGate::all;
+    options.navigation = {.choice = planners::Choice::argmax, .max_steps = 5};
+    options.max_exploration_steps = 2;
+    planners::ActiveNavigator nav(w.scans, agent, agent, options, observations.features.get());
+    Folds folds;
+    const auto runs = nav.run(test::episodes(w.val, 4), &folds);
+    ASSERT_EQ(runs.size(), 4u);
+    EXPECT_GT(folds.count, 0u);
+  }
 }
 
 TEST(ViewEncoding, TheActiveAgentRefusesEncodingsItDoesNotTakeYet) {

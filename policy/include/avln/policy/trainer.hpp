@@ -60,7 +60,7 @@ namespace avln::policy {
 
 // Default learning rate of the library and of `avln train follower --lr`: 1e-3, what the small
 // followers trained on CPUs here use (EnvDrop's 1e-4 suits its 512-unit GPU models and long runs).
-inline constexpr double kDefaultLearningRate = 1e-3;
+inline constexpr double kDefaultLearningRate = 3e-4;  // 1e-3 until the observation ablation (docs/results.md)
 
 struct TrainOptions {
   int batch = 16;
