@@ -28,15 +28,7 @@ struct Report {
 // process that first asks for it.
 std::filesystem::path own_world(const std::string& name) {
   const auto dir = temp_dir(name);
-  graph::SyntheticWorld::generate({.seed = 4,
-                                   .houses = 3,
-                                   .unseen_houses = 1,
-                                   .train_paths_per_house = 4,
-                                   .val_seen_paths_per_house = 1,
-                                   .val_unseen_paths_per_house = 2,
-                                   .test_paths_per_house = 1,
-                                   .instructions_per_path = 3})
-      .write(dir);
+  graph::SyntheticWorld::generate(small_world_options()).write(dir);
   return dir;
 }
 
