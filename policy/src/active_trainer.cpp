@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "active_internal.hpp"
+#include "adam_state.hpp"
 #include "checkpoint.hpp"
 #include "losses.hpp"
 #include "training_mode_scope.hpp"
@@ -411,9 +412,7 @@ void ActiveTrainer::save_checkpoint(const std::filesystem::path& file) const {
   const auto& s = *state_;
   detail::CheckpointWriter w(kKind, s.agent->follower_config().observations);
   detail::write_active(w, *s.agent);
-  torch::serialize::OutputArchive optimizer;
-  s.adam->save(optimizer);
-  w.archive("trainer/optimizer", optimizer);
+  detail::write_adam_state(w, *s.adam);
   w.string("trainer/options", s.options.to_json());
   s.progress.write(w);
   w.save(file);
@@ -435,15 +434,10 @@ void ActiveTrainer::load_checkpoint(const std::filesystem::path& file) {
                 "the checkpoint was trained with " + options.to_json() + ", not " + s.options.to_json());
   // Read everything before changing anything: a bad file leaves the trainer as it was.
   auto progress = detail::TrainingProgress::read(r, s.train.size());
-  torch::serialize::InputArchive optimizer;
-  r.archive("trainer/optimizer", optimizer);
+  const auto install_optimizer = detail::read_adam_state(r, *s.adam);
   r.modules({{"follower", detail::FollowerAccess::net(detail::ActiveAccess::follower(*s.agent)).ptr()},
              {"explorer", detail::ActiveAccess::explorer(*s.agent).ptr()}});
-  try {
-    s.adam->load(optimizer);
-  } catch (const c10::Error& e) {
-    throw Error(path, "trainer/optimizer", std::string("unreadable: ") + e.what_without_backtrace());
-  }
+  install_optimizer();
   s.progress = std::move(progress);
 }
 

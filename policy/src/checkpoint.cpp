@@ -96,6 +96,11 @@ std::int64_t CheckpointReader::integer(const std::string& key) {
   return value.toInt();
 }
 
+bool CheckpointReader::contains(const std::string& key) {
+  c10::IValue value;
+  return archive_.try_read(key, value);
+}
+
 torch::Tensor CheckpointReader::tensor(const std::string& key) {
   torch::Tensor value;
   if (!archive_.try_read(key, value)) throw Error(file_, key, "missing from the checkpoint");

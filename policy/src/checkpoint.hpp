@@ -55,6 +55,7 @@ class CheckpointReader {
   void modules(const std::vector<NamedModule>& modules);
   std::string string(const std::string& key);
   std::int64_t integer(const std::string& key);
+  bool contains(const std::string& key);
   torch::Tensor tensor(const std::string& key);
   void archive(const std::string& key, torch::serialize::InputArchive& value);
 

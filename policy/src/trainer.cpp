@@ -7,6 +7,7 @@
 #include <avln/policy/training_run.hpp>
 #include <sstream>
 
+#include "adam_state.hpp"
 #include "checkpoint.hpp"
 #include "follower_internal.hpp"
 #include "losses.hpp"
@@ -184,9 +185,7 @@ void FollowerTrainer::save_checkpoint(const std::filesystem::path& file) const {
   const auto& s = *state_;
   detail::CheckpointWriter w("follower", s.follower->config().observations);
   detail::write_follower(w, *s.follower);
-  torch::serialize::OutputArchive optimizer;
-  s.adam->save(optimizer);
-  w.archive("trainer/optimizer", optimizer);
+  detail::write_adam_state(w, *s.adam);
   w.string("trainer/options", s.options.to_json());
   s.progress.write(w);
   w.save(file);
@@ -203,14 +202,9 @@ void FollowerTrainer::load_checkpoint(const std::filesystem::path& file) {
                 "the checkpoint was trained with " + options.to_json() + ", not " + s.options.to_json());
   // Read everything before changing anything: a bad file leaves the trainer as it was.
   auto progress = detail::TrainingProgress::read(r, s.train.size());
-  torch::serialize::InputArchive optimizer;
-  r.archive("trainer/optimizer", optimizer);
+  const auto install_optimizer = detail::read_adam_state(r, *s.adam);
   r.modules({{"follower", detail::FollowerAccess::net(*s.follower).ptr()}});
-  try {
-    s.adam->load(optimizer);
-  } catch (const c10::Error& e) {
-    throw Error(path, "trainer/optimizer", std::string("unreadable: ") + e.what_without_backtrace());
-  }
+  install_optimizer();
   s.progress = std::move(progress);
 }
 

@@ -73,10 +73,9 @@ TEST(Reproducibility, RandomBaselineAndRoutesTwiceGiveTheSameFiles) {
 }
 
 #ifdef AVLN_TEST_POLICY_COMMANDS
-// Training twice with one seed gives the same model bytes (best.pt); inference gives the same results
-// on 1 and 2 threads. Not claimed yet: checkpoint.pt's bytes (libtorch keys Adam's state by tensor
-// address, so the same tensors are stored in another order) and training on 2 threads against 1
-// (libtorch's parallel reductions change the last float bits).
+// Training twice with one seed gives the same checkpoint bytes (the model, and the optimizer state in
+// parameter order); inference gives the same results on 1 and 2 threads. Not claimed yet: training on
+// 2 threads against 1 (libtorch's parallel reductions change the last float bits).
 TEST(Reproducibility, TrainTwiceAndRunOnOneOrTwoThreads) {
   const auto dir = temp_dir("repro_train");
   for (const char* name : {"a", "b"}) {
@@ -85,6 +84,7 @@ TEST(Reproducibility, TrainTwiceAndRunOnOneOrTwoThreads) {
     ASSERT_EQ(run_cli(args).exit_code, 0);
   }
   EXPECT_TRUE(bytes(dir / "a" / "best.pt") == bytes(dir / "b" / "best.pt"));
+  EXPECT_TRUE(bytes(dir / "a" / "checkpoint.pt") == bytes(dir / "b" / "checkpoint.pt"));
   const auto w = small_world();
   for (const char* threads : {"1", "2"}) {
     const auto r = run_cli({"run", "--checkpoint", (dir / "a" / "best.pt").string(), "--data", w.string(),
