@@ -100,7 +100,8 @@ std::string FollowerConfig::to_json() const {
   w.key("word_embedding").num(word_embedding).raw(",").key("hidden").num(hidden).raw(",");
   w.key("action_embedding").num(action_embedding).raw(",").key("dropout").num(dropout).raw(",");
   w.key("feature_dropout").num(feature_dropout).raw(",");
-  w.key("environment_dropout").num(environment_dropout).raw(",");
+  // Absent when 0, so that configs (and run identities) of followers without it read as before.
+  if (environment_dropout != 0) w.key("environment_dropout").num(environment_dropout).raw(",");
   w.key("max_instruction_length").num(max_instruction_length);
   w.raw("}");
   return w.take();

@@ -191,8 +191,8 @@ TEST(EnvironmentDropout, OneMaskPerBuildingWithinABatch) {
   (void)second;
 }
 
-// What a checkpoint of the previous release holds: the same entries without view_encoding,
-// graph_features (observations) and environment_dropout (config), forged by blanking those fields.
+// What a checkpoint of the previous release holds: the same entries without view_encoding and
+// graph_features (observations), forged by blanking those fields (environment_dropout 0 is not written).
 TEST(ViewEncoding, CheckpointWithoutTheNewFieldsLoadsAndScoresUnchanged) {
   const auto& w = test::policy_world();
   const auto dir = test::temp_dir("view_encoding_old");
@@ -200,10 +200,9 @@ TEST(ViewEncoding, CheckpointWithoutTheNewFieldsLoadsAndScoresUnchanged) {
   f.save(dir / "new.pt");
   auto bytes = graph::read_text_file(dir / "new.pt");
   const std::string spec_fields = ", \"view_encoding\": \"bag\", \"graph_features\": false}";
-  const std::string config_field = "\"environment_dropout\": 0.0,";
   ASSERT_TRUE(test::replace_in_entry(bytes, spec_fields, std::string(spec_fields.size() - 1, ' ') + "}"));
-  ASSERT_TRUE(test::replace_in_entry(bytes, config_field, std::string(config_field.size(), ' ')));
   ASSERT_EQ(bytes.find("view_encoding"), std::string::npos);
+  ASSERT_EQ(bytes.find("environment_dropout"), std::string::npos);
   test::write_file(dir / "old.pt", bytes);
   auto g = Follower::load(dir / "old.pt", test::encoder(w));
   EXPECT_EQ(g.config(), f.config());

@@ -42,7 +42,8 @@ struct FollowerConfig {
 
   bool operator==(const FollowerConfig&) const = default;
   // One-line JSON of the sizes (every field but the vocabulary and the observations), and its inverse
-  // (throws policy::Error naming `source`; environment_dropout may be absent, as in older checkpoints).
+  // (throws policy::Error naming `source`). environment_dropout is written only when not 0 (older
+  // checkpoints and run folders lack it and read as 0).
   std::string to_json() const;
   static FollowerConfig from_json(const std::string& json, std::vector<std::string> vocabulary,
                                   ObservationSpec observations, const std::string& source);
