@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "input_folder.hpp"
+#include "output_path.hpp"
 
 namespace avln::cli {
 namespace {
@@ -18,10 +19,12 @@ struct BaselineOptions {
   std::string episodes;
   std::string out;
   std::uint64_t seed = 1;
+  bool overwrite = false;
 };
 
 void run_baseline_command(const BaselineOptions& o) {
   const auto kind = planners::parse_baseline_kind(o.agent);
+  refuse_existing_output(o.out, o.overwrite, "--out");
   require_folder(o.connectivity, "--connectivity");
   const auto dataset = graph::Dataset::load(o.episodes);
   const auto scans = graph::ScanSet::load(o.connectivity, dataset.scans());
@@ -41,6 +44,7 @@ void add_baseline_command(CLI::App& app) {
       ->required();
   cmd->add_option("--episodes", options->episodes, "R2R-format file")->required();
   cmd->add_option("--out", options->out, "results file to write (.gz compresses)")->required();
+  cmd->add_flag("--overwrite", options->overwrite, "replace an existing output");
   cmd->add_option("--seed", options->seed, "seed of the random agent");
   cmd->callback([options] { run_baseline_command(*options); });
 }

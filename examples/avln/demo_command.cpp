@@ -62,6 +62,7 @@ void train_and_run_follower(const DemoOptions& o, const std::filesystem::path& w
     run.data = world.string();
     run.episodes = (world / "R2R" / ("R2R_" + split + ".json")).string();
     run.out = (out / "results" / ("follower_" + split + ".json")).string();
+    run.overwrite = true;  // the demo's folder is its own: each demo replaces the last one's results
     if (const auto summary = run_checkpoint(run)) rows.push_back({"follower", split, *summary});
   }
 }

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "input_folder.hpp"
+#include "output_path.hpp"
 
 namespace avln::cli {
 namespace {
@@ -22,6 +23,7 @@ struct DrawOptions {
   std::string instr_id;
   std::string out;
   std::string label;
+  bool overwrite = false;
 };
 
 std::string results_label(const std::string& file) {
@@ -34,6 +36,7 @@ std::string results_label(const std::string& file) {
 
 void run_draw(const DrawOptions& o) {
   pictures::picture_format(o.out, "--out");  // an unsupported extension fails before anything is read
+  refuse_existing_output(o.out, o.overwrite, "--out");
   require_folder(o.connectivity, "--connectivity");
   const auto dataset = graph::Dataset::load(o.episodes);
   const graph::Episode* episode = nullptr;
@@ -77,6 +80,7 @@ void add_draw_command(CLI::App& app) {
   cmd->add_option("--label", o->label,
                   "the trajectory's name in the legend (default: the results file name)");
   cmd->add_option("--out", o->out, "the picture: .svg, or .png (cairo)")->required();
+  cmd->add_flag("--overwrite", o->overwrite, "replace an existing output");
   cmd->callback([o] { run_draw(*o); });
 }
 

@@ -44,6 +44,7 @@ struct RunCliOptions {
   int threads = 1;
   int max_steps = 35;
   std::string variant = "auto";  // or "mp" / "envdrop": the evaluation id rules of the summary
+  bool overwrite = false;        // replace existing --out / --stats files
   // Exploration (planners::ActiveNavigator); empty: the plain navigator.
   std::string explore;
   int explore_steps = 4;

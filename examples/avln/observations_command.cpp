@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "input_folder.hpp"
+#include "output_path.hpp"
 
 namespace avln::cli {
 namespace {
@@ -33,9 +34,11 @@ struct CacheOptions {
   std::size_t dim = 2048;
   bool float16 = false;
   bool quiet = false;
+  bool overwrite = false;
 };
 
 void run_cache(const CacheOptions& o) {
+  refuse_existing_output(o.cache, o.overwrite, "cache");
   const auto type = o.float16 ? graph::FeatureType::float16 : graph::FeatureType::float32;
   const auto start = Clock::now();
   graph::Progress progress(std::cerr, graph::progress_style(stderr, o.quiet), "viewpoints", 0, 5.0);
@@ -91,6 +94,7 @@ void add_observations_command(CLI::App& app) {
   cache->add_option("--dim", cache_options->dim, "feature size D of one view")->capture_default_str();
   cache->add_flag("--float16", cache_options->float16, "store half precision (half the size)");
   cache->add_flag("--quiet", cache_options->quiet, "no progress and no summary (errors only)");
+  cache->add_flag("--overwrite", cache_options->overwrite, "replace an existing cache file");
   cache->callback([cache_options] { run_cache(*cache_options); });
 
   auto info_path = std::make_shared<std::string>();

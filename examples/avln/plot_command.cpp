@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "output_path.hpp"
 
 namespace avln::cli {
 namespace {
@@ -14,10 +15,12 @@ namespace {
 struct PlotOptions {
   std::vector<std::string> logs;
   std::string out;
+  bool overwrite = false;
 };
 
 void run_plot(const PlotOptions& o) {
   pictures::picture_format(o.out, "--out");
+  refuse_existing_output(o.out, o.overwrite, "--out");
   std::vector<pictures::TrainingLog> logs;
   for (const auto& file : o.logs) logs.push_back(pictures::read_training_log(file));
   // Two runs of the same folder name (RUN/steps-1 of two curricula) get their parent folder's name too.
@@ -41,6 +44,7 @@ void add_plot_command(CLI::App& app) {
       ->required()
       ->expected(1, -1);
   cmd->add_option("--out", o->out, "the picture: .svg, or .png (cairo)")->required();
+  cmd->add_flag("--overwrite", o->overwrite, "replace an existing output");
   cmd->callback([o] { run_plot(*o); });
 }
 

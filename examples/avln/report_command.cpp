@@ -16,6 +16,7 @@
 
 #include "commands.hpp"
 #include "input_folder.hpp"
+#include "output_path.hpp"
 
 namespace avln::cli {
 namespace {
@@ -29,6 +30,7 @@ struct ReportOptions {
   std::string variant = "mp";
   std::size_t max_episodes = 0;
   bool quiet = false;
+  bool overwrite = false;
 };
 
 std::string run_name(const std::string& file) {
@@ -53,6 +55,7 @@ graph::Episode episode_of(const std::string& id,
 }
 
 void run_report(const ReportOptions& o) {
+  refuse_existing_output(o.out, o.overwrite, "--out");
   if (o.results.empty()) throw avln::Error("", "RESULTS", "missing the results file argument(s)");
   if (!o.names.empty() && o.names.size() != o.results.size())
     throw avln::Error("", "--names",
@@ -116,6 +119,7 @@ void add_report_command(CLI::App& app) {
       ->check(CLI::IsMember({"mp", "envdrop"}));
   cmd->add_option("--max-episodes", o->max_episodes, "list only the first N scored episodes (0 = all)");
   cmd->add_flag("--quiet", o->quiet, "no progress and no summary (errors and warnings only)");
+  cmd->add_flag("--overwrite", o->overwrite, "replace an existing report folder");
   cmd->callback([o] { run_report(*o); });
 }
 

@@ -20,6 +20,7 @@
 
 #include "commands.hpp"
 #include "input_folder.hpp"
+#include "output_path.hpp"
 
 namespace avln::cli {
 namespace {
@@ -40,6 +41,7 @@ struct SampleOptions {
   long long first_path_id = 0;
   planners::RouteBounds bounds;
   bool quiet = false;
+  bool overwrite = false;
 };
 
 std::vector<std::string> scans_of_r2r(const fs::path& file) { return graph::Dataset::load(file).scans(); }
@@ -59,6 +61,7 @@ std::vector<std::string> resolve_scans(const std::string& spec, const fs::path& 
 }
 
 void run_sample(SampleOptions o) {
+  refuse_existing_output(o.out, o.overwrite, "--out");
   const auto started = std::chrono::steady_clock::now();
   if (o.count && *o.count <= 0)
     throw planners::Error("avln routes sample", "--count",
@@ -165,6 +168,7 @@ void add_routes_command(CLI::App& app) {
   sample->add_option("--min-length", o->bounds.min_length, "shortest route in metres (5)");
   sample->add_option("--first-path-id", o->first_path_id, "path_id of the first route (0)");
   sample->add_flag("--quiet", o->quiet, "no progress and no summary (errors and warnings only)");
+  sample->add_flag("--overwrite", o->overwrite, "replace an existing output");
   sample->add_option("--r2r", o->r2r, "R2R folder for presets (default: <connectivity>/../R2R)");
   sample
       ->add_option("--preset", o->preset,

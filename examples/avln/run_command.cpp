@@ -23,6 +23,7 @@
 #include "commands.hpp"
 #include "follower_jobs.hpp"
 #include "learned_commands.hpp"
+#include "output_path.hpp"
 
 namespace avln::cli {
 namespace {
@@ -87,6 +88,8 @@ Model load_model(const std::string& checkpoint, bool active) {
 }  // namespace
 
 std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
+  refuse_existing_output(o.out, o.overwrite, "--out");
+  refuse_existing_output(o.stats, o.overwrite, "--stats");
   policy::configure_process_runtime(o.threads);
   const bool active_checkpoint = policy::checkpoint_kind(o.checkpoint) == "active";
   const auto active = active_options(o, active_checkpoint);  // checked before anything is run or written
@@ -148,6 +151,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--data", o->data, "folder with connectivity/ and BBox/")->required();
   cmd->add_option("--episodes", o->episodes, "R2R-format file")->required();
   cmd->add_option("--out", o->out, "results JSON (official format)")->required();
+  cmd->add_flag("--overwrite", o->overwrite, "replace existing --out and --stats files");
   cmd->add_option("--batch", o->batch, "episodes per lock-step batch")->check(CLI::PositiveNumber);
   cmd->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
   cmd->add_option("--max-steps", o->max_steps, "moves per episode");

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "output_path.hpp"
 
 namespace avln::cli {
 
@@ -15,6 +16,7 @@ void add_synth_command(CLI::App& app) {
   struct Args {
     graph::SyntheticWorldOptions options;
     std::string out;
+    bool overwrite = false;
     bool stats = false;
     std::vector<std::string> stats_of;
   };
@@ -43,6 +45,7 @@ void add_synth_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-edge", o.max_edge_length, "longest navigation edge (m)")->capture_default_str();
   cmd->add_flag("--stats", args->stats, "also print the statistics of the generated world");
+  cmd->add_flag("--overwrite", args->overwrite, "replace an existing world folder");
   cmd->add_option("--stats-of", args->stats_of, "print the statistics of these data folders (no generation)");
   cmd->callback([args] {
     std::vector<std::pair<std::string, graph::WorldStats>> columns;
@@ -52,6 +55,7 @@ void add_synth_command(CLI::App& app) {
       return;
     }
     if (args->out.empty()) throw graph::Error("avln synth", "--out", "an output folder is required");
+    refuse_existing_output(args->out, args->overwrite, "--out");
     const auto world = graph::SyntheticWorld::generate(args->options);
     world.write(args->out);
     const auto& s = world.summary();
