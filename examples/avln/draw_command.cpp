@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "input_folder.hpp"
 #include "output_path.hpp"
+#include "results_name.hpp"
 
 namespace avln::cli {
 namespace {
@@ -25,14 +26,6 @@ struct DrawOptions {
   std::string label;
   bool overwrite = false;
 };
-
-std::string results_label(const std::string& file) {
-  auto name = std::filesystem::path(file).filename().string();
-  for (const char* ext : {".gz", ".json"})
-    if (name.size() > std::string(ext).size() && name.ends_with(ext))
-      name.resize(name.size() - std::string(ext).size());
-  return name;
-}
 
 void run_draw(const DrawOptions& o) {
   pictures::picture_format(o.out, "--out");  // an unsupported extension fails before anything is read
@@ -60,7 +53,7 @@ void run_draw(const DrawOptions& o) {
   const auto picture =
       pictures::episode_plan(scans.scan(episode->scan), *episode,
                              {.trajectory = o.results.empty() ? nullptr : &trajectory,
-                              .trajectory_label = o.label.empty() ? results_label(o.results) : o.label,
+                              .trajectory_label = o.label.empty() ? results_name(o.results) : o.label,
                               .source = o.results,
                               .paths = &scans.paths(episode->scan)});
   pictures::write_picture(picture, o.out);

@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "input_folder.hpp"
 #include "output_path.hpp"
+#include "results_name.hpp"
 
 namespace avln::cli {
 namespace {
@@ -32,14 +33,6 @@ struct ReportOptions {
   bool quiet = false;
   bool overwrite = false;
 };
-
-std::string run_name(const std::string& file) {
-  auto name = std::filesystem::path(file).filename().string();
-  for (const char* ext : {".gz", ".json"})
-    if (name.size() > std::string(ext).size() && name.ends_with(ext))
-      name.resize(name.size() - std::string(ext).size());
-  return name;
-}
 
 // The episode of an expected id; under mp rules an id "<path>_2" of a path with fewer instructions
 // has none: it gets the path's first episode under that id, without an instruction.
@@ -68,7 +61,7 @@ void run_report(const ReportOptions& o) {
 
   std::vector<pictures::ReportRun> runs;
   for (std::size_t i = 0; i < o.results.size(); ++i) {
-    pictures::ReportRun run{.name = o.names.empty() ? run_name(o.results[i]) : o.names[i],
+    pictures::ReportRun run{.name = o.names.empty() ? results_name(o.results[i]) : o.names[i],
                             .file = o.results[i]};
     run.results = evaluation::read_results(run.file);
     run.evaluation = evaluator.evaluate(run.results, o.results[i]);

@@ -7,8 +7,7 @@ namespace avln::policy::detail {
 ViewEncoderImpl::ViewEncoderImpl(const ObservationSpec& spec,
                                  const std::vector<std::string>& instruction_vocabulary, int word_embedding)
     : tied(spec.view_encoding == ViewEncoding::tied_words),
-      visual_size(static_cast<std::int64_t>(spec.visual_size())),
-      output_size_(spec.feature_size()) {
+      visual_size(static_cast<std::int64_t>(spec.visual_size())) {
   if (!tied) return;
   std::unordered_map<std::string, std::int64_t> token_of;
   for (std::size_t i = 0; i < instruction_vocabulary.size(); ++i)
@@ -33,7 +32,6 @@ ViewEncoderImpl::ViewEncoderImpl(const ObservationSpec& spec,
   if (absent_count > 0)
     absent_words = register_parameter(
         "absent_words", torch::randn({static_cast<std::int64_t>(absent_count), word_embedding}));
-  output_size_ = word_embedding + spec.angle_size + spec.graph_size();
 }
 
 torch::Tensor ViewEncoderImpl::word_table(const torch::Tensor& word_embedding) const {

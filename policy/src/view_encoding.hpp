@@ -21,11 +21,11 @@ namespace avln::policy::detail {
 struct ViewEncoderImpl : torch::nn::Module {
   ViewEncoderImpl(const ObservationSpec& spec, const std::vector<std::string>& instruction_vocabulary,
                   int word_embedding);
-  // rows ... x F (F = spec.feature_size()), word_embedding V x E -> ... x output_size().
+  // rows ... x F (F = spec.feature_size()), word_embedding V x E -> ... x (the visual part E wide with
+  // tied_words, as it is with bag; then the angle and graph columns). decoder_options sizes the decoder.
   torch::Tensor forward(const torch::Tensor& rows, const torch::Tensor& word_embedding);
   // The view vector of every object word (visual_size x E); tied_words only.
   torch::Tensor word_table(const torch::Tensor& word_embedding) const;
-  int output_size() const { return output_size_; }
 
   bool tied = false;
   std::int64_t visual_size = 0;
@@ -33,9 +33,6 @@ struct ViewEncoderImpl : torch::nn::Module {
   torch::Tensor table_order;  // row of each object word in cat(tied rows, absent rows)
   torch::Tensor absent_words{};
   std::size_t absent_count = 0;
-
- private:
-  int output_size_ = 0;
 };
 TORCH_MODULE(ViewEncoder);
 

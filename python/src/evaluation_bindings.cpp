@@ -4,6 +4,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <avln/evaluation/evaluator.hpp>
+#include <avln/evaluation/report.hpp>
 #include <avln/evaluation/results.hpp>
 #include <string>
 #include <vector>
@@ -14,20 +15,11 @@ namespace avln::python {
 
 namespace {
 
+// The metrics file's names and order (evaluation::summary_means).
 py::dict summary_dict(const evaluation::Summary& s) {
   py::dict d;
   d["num_scored"] = s.num_scored;
-  d["success_rate"] = s.success_rate;
-  d["oracle_success_rate"] = s.oracle_success_rate;
-  d["nav_error"] = s.nav_error;
-  d["oracle_error"] = s.oracle_error;
-  d["length"] = s.length;
-  d["steps"] = s.steps;
-  d["spl"] = s.spl;
-  d["ndtw"] = s.ndtw;
-  d["sdtw"] = s.sdtw;
-  d["cls"] = s.cls;
-  d["shortest_path_length_mean"] = s.shortest_path_length_mean;
+  for (const auto& [name, value] : evaluation::summary_means(s)) d[py::str(std::string(name))] = value;
   return d;
 }
 
