@@ -1,5 +1,5 @@
 find_package(Torch REQUIRED)
-avln_add_library(policy DEPENDS avln::planners PRIVATE_DEPENDS avln_internal ${TORCH_LIBRARIES})
+avln_add_library(policy DEPENDS avln::planners avln::evaluation PRIVATE_DEPENDS avln_internal ${TORCH_LIBRARIES})
 # The libtorch translation units share one precompiled <torch/torch.h> (each would otherwise parse it,
 # ~17 s and ~1.2 GB apiece); the units that do not include torch skip it.
 target_precompile_headers(avln_policy PRIVATE <torch/torch.h>)

@@ -12,7 +12,8 @@ target_link_libraries(avln PRIVATE ${avln_libraries} avln_pictures)
 install(TARGETS avln RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TARGET avln::policy)
-  add_executable(avln-learn learn_main.cpp learned_commands.cpp train_command.cpp run_command.cpp demo_command.cpp)
+  add_executable(avln-learn learn_main.cpp learned_commands.cpp train_command.cpp run_command.cpp demo_command.cpp
+                          speaker_command.cpp)
   target_compile_options(avln-learn PRIVATE ${AVLN_WARNINGS})
   target_link_libraries(avln-learn PRIVATE ${avln_libraries} avln::policy)
   target_compile_definitions(avln-learn PRIVATE AVLN_WITH_POLICY)

@@ -22,5 +22,8 @@ void add_report_command(CLI::App& app);
 void add_train_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+// speaker_command.cpp: `avln speaker bleu`, `avln speak`, and `avln train speaker` (under train).
+void add_speaker_commands(CLI::App& app);
+void add_train_speaker_command(CLI::App& train);
 
 }  // namespace avln::cli

@@ -15,6 +15,8 @@ struct TrainCliOptions {
   std::vector<std::string> train, val;
   std::string out;
   std::string init;  // a follower checkpoint to start from (its sizes, vocabulary and observations)
+  std::vector<std::string> augment;  // back-translated R2R files, alternated with --train batches
+  double augment_ml_weight = 0.6;
   long long iters = 2000;
   int batch = 16;
   std::uint64_t seed = 1;

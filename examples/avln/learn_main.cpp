@@ -10,5 +10,6 @@ int main(int argc, char** argv) {
   avln::cli::add_train_command(app);
   avln::cli::add_run_command(app);
   avln::cli::add_demo_command(app);
+  avln::cli::add_speaker_commands(app);
   return avln::cli::run_command_line(app, [&] { app.parse(argc, argv); });
 }

@@ -19,8 +19,10 @@ struct LearnedCommand {
   bool needs_libtorch;
 };
 
-inline constexpr std::array<LearnedCommand, 3> kLearnedCommands{{
+inline constexpr std::array<LearnedCommand, 5> kLearnedCommands{{
     {"train", "train a learned policy", true},
+    {"speaker", "score a trained speaker (BLEU-4)", true},
+    {"speak", "write instructions for routes with a trained speaker (back-translation)", true},
     {"run", "run a trained follower on episodes and write official results", true},
     {"demo", "main job: baselines and evaluation on the embedded synthetic world", false},
 }};

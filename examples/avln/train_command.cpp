@@ -21,6 +21,7 @@
 #include "commands.hpp"
 #include "follower_jobs.hpp"
 #include "learned_commands.hpp"
+#include "training_data.hpp"
 
 static_assert(avln::cli::TrainCliOptions{}.lr == avln::policy::kDefaultLearningRate,
               "avln train follower --lr defaults to the library's learning rate");
@@ -43,72 +44,14 @@ std::string identity(const TrainCliOptions& o, const policy::FollowerConfig& c,
   json_list(w, o.val);
   w.raw(", ").key("variant").str(o.variant).raw(", ").key("follower").raw(c.to_json()).raw(", ");
   if (!o.init.empty()) w.key("init").str(o.init).raw(", ");
+  if (!o.augment.empty()) {
+    w.key("augment");
+    json_list(w, o.augment);
+    w.raw(", ").key("augment_ml_weight").num(o.augment_ml_weight).raw(", ");
+  }
   w.key("options").raw(t.to_json()).raw(", ").key("vocabulary_size").num(c.vocabulary.size()).raw("}\n");
   return w.take();
 }
-
-// The scans, training episodes and validation sets (with their evaluators) of a training command.
-// Built in place (the evaluators and the validator refer to its members).
-struct TrainingData {
-  std::vector<graph::Dataset> train_sets, val_sets;
-  std::vector<std::string> scan_names;
-  std::vector<std::string> train_scans;  // the scans of the training files, in first-seen order
-  graph::ScanSet scans;
-  std::vector<graph::Episode> train_episodes;
-  std::vector<policy::ValidationSet> validation;
-  std::vector<std::unique_ptr<evaluation::Evaluator>> evaluators;
-
-  TrainingData(const std::filesystem::path& data, const std::vector<std::string>& train,
-               const std::vector<std::string>& val, const std::string& variant)
-      : TrainingData(train, val) {
-    scans = graph::ScanSet::load(data / "connectivity", scan_names);
-    for (const auto& d : train_sets) {
-      d.validate(scans);
-      train_episodes.insert(train_episodes.end(), d.episodes().begin(), d.episodes().end());
-    }
-    for (std::size_t i = 0; i < val_sets.size(); ++i) {
-      val_sets[i].validate(scans);
-      validation.push_back({std::filesystem::path(val[i]).stem().string(), val_sets[i].episodes()});
-      evaluators.push_back(std::make_unique<evaluation::Evaluator>(
-          scans, val_sets[i].episodes(),
-          evaluation::Options{.variant = evaluation::resolve_variant(variant, val_sets[i], val[i])}));
-    }
-  }
-  TrainingData(const TrainingData&) = delete;
-  TrainingData& operator=(const TrainingData&) = delete;
-
-  // Throws policy::Error naming the validation file for episodes without observations.
-  void check_validation(const planners::ObservationSource& observations,
-                        const std::vector<std::string>& val) const {
-    for (std::size_t i = 0; i < validation.size(); ++i)
-      policy::check_observations(scans, observations, validation[i].episodes, val[i]);
-  }
-
-  policy::Validator validator() const {
-    return [this](const policy::ValidationSet& set, const std::vector<graph::EpisodeResult>& results) {
-      for (std::size_t i = 0; i < validation.size(); ++i)
-        if (&validation[i] == &set) {
-          const auto s = evaluators[i]->evaluate(results, set.name).summary;
-          return policy::ValidationScore{s.success_rate, s.spl};
-        }
-      return policy::ValidationScore{};
-    };
-  }
-
- private:
-  // Reads the files and names their scans.
-  TrainingData(const std::vector<std::string>& train, const std::vector<std::string>& val) {
-    std::set<std::string> seen;
-    auto add_scans = [&](const graph::Dataset& d, std::vector<std::string>* also) {
-      for (const auto& s : d.scans()) {
-        if (seen.insert(s).second) scan_names.push_back(s);
-        if (also && std::find(also->begin(), also->end(), s) == also->end()) also->push_back(s);
-      }
-    };
-    for (const auto& f : train) add_scans(train_sets.emplace_back(graph::Dataset::load(f)), &train_scans);
-    for (const auto& f : val) add_scans(val_sets.emplace_back(graph::Dataset::load(f)), nullptr);
-  }
-};
 
 struct ActiveCliOptions {
   std::string follower, data;
@@ -183,7 +126,7 @@ void check_follower_observations(const policy::FollowerConfig& config, const std
 void train_follower(const TrainCliOptions& o) {
   policy::configure_process_runtime(o.threads);
   const std::filesystem::path data = o.data;
-  TrainingData d(data, o.train, o.val, o.variant);
+  TrainingData d(data, o.train, o.val, o.variant, o.augment);
   policy::FollowerConfig config;
   std::shared_ptr<const graph::Vocabulary> vocabulary;
   if (!o.init.empty()) {  // the sizes, vocabulary and observations of the given follower
@@ -220,16 +163,19 @@ void train_follower(const TrainCliOptions& o) {
   policy::Follower follower =
       o.init.empty() ? policy::Follower(config, encode, o.seed) : policy::Follower::load(o.init, encode);
   const std::size_t train_count = d.train_episodes.size();
-  policy::FollowerTrainer trainer(follower, d.scans, *observations.features, d.train_episodes, t);
+  if (!o.augment.empty() && d.augment_episodes.empty())
+    throw policy::Error(o.augment.front(), "--augment", "no episodes in the augmentation files");
+  policy::FollowerTrainer trainer(follower, d.scans, *observations.features, d.train_episodes, t,
+                                  {.episodes = d.augment_episodes, .ml_weight = o.augment_ml_weight});
   d.check_validation(*observations.features, o.val);
   if (!o.quiet)
     std::printf(
         "follower: %zu parameters, vocabulary %zu, features %d (%zu object words as %s + %d angle + %d "
         "graph), "
-        "%zu training episodes, %d thread(s)\n",
+        "%zu training episodes (+ %zu augmented), %d thread(s)\n",
         follower.parameter_count(), vocabulary->size(), config.feature_size, observations.objects->dim(),
         std::string(enum_name(config.observations.view_encoding)).c_str(), config.angle_size,
-        config.observations.graph_size(), train_count, o.threads);
+        config.observations.graph_size(), train_count, d.augment_episodes.size(), o.threads);
   const auto summary = policy::run_training(trainer, d.validation, d.validator(),
                                             {.dir = o.out,
                                              .iterations = o.iters,
@@ -241,9 +187,8 @@ void train_follower(const TrainCliOptions& o) {
                                             std::cout);
   if (o.quiet) return;
   std::printf("done: %lld iterations in %.1f s; best %s SR %.3f at iteration %lld (%s)\n", summary.iterations,
-              summary.seconds, d.validation.empty() ? "-" : d.validation[0].name.c_str(),
-              summary.best_success_rate, summary.best_iteration,
-              (std::filesystem::path(o.out) / "best.pt").string().c_str());
+              summary.seconds, d.validation.empty() ? "-" : d.validation[0].name.c_str(), summary.best_score,
+              summary.best_iteration, (std::filesystem::path(o.out) / "best.pt").string().c_str());
 }
 
 namespace {
@@ -308,7 +253,7 @@ void train_active(const ActiveCliOptions& o) {
   for (std::size_t i = 0; i < summaries.size() && !o.quiet; ++i)
     std::printf("done: stage S=%d, %lld iterations in %.1f s; best %s SR %.3f at iteration %lld\n",
                 lengths[i], summaries[i].iterations, summaries[i].seconds,
-                d.validation.empty() ? "-" : d.validation[0].name.c_str(), summaries[i].best_success_rate,
+                d.validation.empty() ? "-" : d.validation[0].name.c_str(), summaries[i].best_score,
                 summaries[i].best_iteration);
 }
 
@@ -380,6 +325,10 @@ void add_train_command(CLI::App& app) {
                 "start from this follower checkpoint's weights (its sizes, vocabulary and observations; "
                 "--object-min-count must give the same)");
   f->add_option("--train", o->train, "R2R-format training files")->required();
+  f->add_option("--augment", o->augment,
+                "back-translated R2R-format files (avln speak): their batches alternate with --train's");
+  f->add_option("--augment-ml-weight", o->augment_ml_weight,
+                "imitation weight of the augmented batches in mix feedback (EnvDrop 0.6)");
   f->add_option("--val", o->val, "R2R-format validation files (the first picks the best checkpoint)");
   f->add_option("--out", o->out, "run folder")->required();
   f->add_option("--iters", o->iters, "total iterations")->check(CLI::PositiveNumber);
@@ -418,6 +367,7 @@ void add_train_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "mp", "envdrop"}));
   f->callback([o] { train_follower(*o); });
   add_active_command(*cmd);
+  add_train_speaker_command(*cmd);
 }
 
 }  // namespace avln::cli

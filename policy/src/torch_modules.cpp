@@ -65,11 +65,17 @@ AttentionDecoderImpl::AttentionDecoderImpl(const DecoderOptions& o)
       "candidate_query", torch::nn::Linear(torch::nn::LinearOptions(o.hidden, o.feature_size).bias(false)));
 }
 
+torch::Tensor drop_visual_columns(const torch::Tensor& features, std::int64_t visual_size, double p,
+                                  bool training) {
+  if (!training || p <= 0) return features;
+  const auto last = features.dim() - 1;
+  return torch::cat({torch::dropout(features.narrow(last, 0, visual_size), p, true),
+                     features.narrow(last, visual_size, features.size(last) - visual_size)},
+                    last);
+}
+
 torch::Tensor AttentionDecoderImpl::feature_drop(const torch::Tensor& features) {
-  if (!is_training() || feature_dropout <= 0) return features;
-  return torch::cat({torch::dropout(features.narrow(2, 0, visual_size), feature_dropout, true),
-                     features.narrow(2, visual_size, features.size(2) - visual_size)},
-                    2);
+  return drop_visual_columns(features, visual_size, feature_dropout, is_training());
 }
 
 DecoderStep AttentionDecoderImpl::forward(const torch::Tensor& action, const torch::Tensor& panorama,

@@ -85,6 +85,11 @@ struct AttentionDecoderImpl : torch::nn::Module {
 };
 TORCH_MODULE(AttentionDecoder);
 
+// Dropout (probability p, training only) of the first `visual_size` entries of the last dimension;
+// the angle and graph columns after them are kept as they are.
+torch::Tensor drop_visual_columns(const torch::Tensor& features, std::int64_t visual_size, double p,
+                                  bool training);
+
 // The angle features of n headings / elevations (graph::angle_feature per row) as an n x size tensor.
 torch::Tensor angle_features(const std::vector<double>& headings, const std::vector<double>& elevations,
                              int size);

@@ -77,20 +77,34 @@ struct FollowerTrainer::State {
   const planners::ObservationSource* observations;
   std::vector<graph::Episode> train;
   TrainOptions options;
+  Augmentation augment;
   std::unique_ptr<torch::optim::Adam> adam;
   detail::TrainingProgress progress;
   detail::StepRecorder recorder;
 
   State(Follower& f, const graph::ScanSet& sc, const planners::ObservationSource& o,
-        std::vector<graph::Episode> t, TrainOptions opt)
+        std::vector<graph::Episode> t, TrainOptions opt, Augmentation a)
       : follower(&f),
         scans(&sc),
         observations(&o),
         train(std::move(t)),
         options(opt),
+        augment(std::move(a)),
         adam(std::make_unique<torch::optim::Adam>(detail::FollowerAccess::net(f)->parameters(),
                                                   torch::optim::AdamOptions(opt.learning_rate))),
-        progress(opt.seed) {}
+        progress(opt.seed) {
+    if (!augment.episodes.empty()) progress.augment.emplace(detail::augment_seed(opt.seed));
+  }
+
+  // Odd iterations of an augmented trainer take the augmentation set.
+  bool augmented_iteration() const { return progress.augment && progress.iteration % 2 == 1; }
+  // "trainer/augment": what the augmentation is, compared on resume.
+  std::string augment_json() const {
+    avln::detail::JsonWriter w;
+    w.raw("{").key("episodes").num(augment.episodes.size()).raw(",").key("ml_weight").num(augment.ml_weight);
+    w.raw("}");
+    return w.take();
+  }
 
   // One rollout; the follower's tensors land in `recorder` (attached by the caller's scope).
   std::vector<detail::StepTargets> rollout(std::span<const graph::Episode> batch, planners::Choice choice,
@@ -105,18 +119,23 @@ struct FollowerTrainer::State {
 
 FollowerTrainer::FollowerTrainer(Follower& follower, const graph::ScanSet& scans,
                                  const planners::ObservationSource& observations,
-                                 std::vector<graph::Episode> train, TrainOptions options) {
+                                 std::vector<graph::Episode> train, TrainOptions options,
+                                 Augmentation augment) {
   if (train.empty()) throw Error("", "training set", "has no episodes");
-  for (const auto& e : train)
-    if (!e.has_goal())
-      throw Error("training set", "instr_id " + e.instr_id, "training needs episodes with goals");
+  for (const auto* set : {&train, &augment.episodes})
+    for (const auto& e : *set)
+      if (!e.has_goal())
+        throw Error(set == &train ? "training set" : "augmentation set", "instr_id " + e.instr_id,
+                    "training needs episodes with goals");
   if (options.batch < 1) throw Error("", "batch", "must be positive");
   check_observations(scans, observations, train, "training set");
+  check_observations(scans, observations, augment.episodes, "augmentation set");
   if (observations.feature_size() != follower.config().feature_size)
     throw Error("", "observations",
                 "feature size " + std::to_string(observations.feature_size()) +
                     " differs from the follower's " + std::to_string(follower.config().feature_size));
-  state_ = std::make_unique<State>(follower, scans, observations, std::move(train), options);
+  state_ =
+      std::make_unique<State>(follower, scans, observations, std::move(train), options, std::move(augment));
 }
 
 FollowerTrainer::~FollowerTrainer() = default;
@@ -133,7 +152,10 @@ IterationLosses FollowerTrainer::step() {
   auto& net = detail::FollowerAccess::net(*s.follower);
   const auto saved = s.progress;
   try {
-    const auto batch = s.progress.next_batch(s.train, s.options.batch);
+    const bool augmented = s.augmented_iteration();
+    const auto batch = augmented ? s.progress.augment->next_batch(s.augment.episodes, s.options.batch)
+                                 : s.progress.next_batch(s.train, s.options.batch);
+    const double ml_weight = augmented ? s.augment.ml_weight : s.options.ml_weight;
     const detail::GeneratorStreamScope stream(s.progress.dropout_rng);
     IterationLosses out;
     torch::Tensor loss = torch::zeros({});
@@ -142,7 +164,7 @@ IterationLosses FollowerTrainer::step() {
       const auto steps = s.rollout(batch, planners::Choice::teacher, 0);
       const auto il = detail::imitation_loss(s.recorder.steps, steps, batch.size());
       out.imitation = il.item<double>();
-      loss = loss + il * (s.options.feedback == Feedback::teacher ? 1.0 : s.options.ml_weight);
+      loss = loss + il * (s.options.feedback == Feedback::teacher ? 1.0 : ml_weight);
     }
     if (s.options.feedback != Feedback::teacher) {
       const detail::RecordingScope recording(*s.follower, s.recorder, true);
@@ -187,6 +209,7 @@ void FollowerTrainer::save_checkpoint(const std::filesystem::path& file) const {
   detail::write_follower(w, *s.follower);
   detail::write_adam_state(w, *s.adam);
   w.string("trainer/options", s.options.to_json());
+  if (s.progress.augment) w.string("trainer/augment", s.augment_json());
   s.progress.write(w);
   w.save(file);
 }
@@ -200,8 +223,12 @@ void FollowerTrainer::load_checkpoint(const std::filesystem::path& file) {
   if (!(options == s.options))
     throw Error(path, "training options",
                 "the checkpoint was trained with " + options.to_json() + ", not " + s.options.to_json());
+  if (s.progress.augment && r.contains("trainer/augment") && r.string("trainer/augment") != s.augment_json())
+    throw Error(path, "trainer/augment",
+                "the checkpoint was trained with the augmentation " + r.string("trainer/augment") + ", not " +
+                    s.augment_json());
   // Read everything before changing anything: a bad file leaves the trainer as it was.
-  auto progress = detail::TrainingProgress::read(r, s.train.size());
+  auto progress = detail::TrainingProgress::read(r, s.train.size(), s.augment.episodes.size());
   const auto install_optimizer = detail::read_adam_state(r, *s.adam);
   r.modules({{"follower", detail::FollowerAccess::net(*s.follower).ptr()}});
   install_optimizer();
@@ -219,51 +246,73 @@ std::vector<graph::EpisodeResult> FollowerTrainer::validate(std::span<const grap
 namespace detail {
 
 TrainingProgress::TrainingProgress(std::uint64_t seed)
-    : data_rng(seed), dropout_rng(seeded_generator_state(seed)) {}
+    : data(seed), dropout_rng(seeded_generator_state(seed)) {}
 
-std::vector<graph::Episode> TrainingProgress::next_batch(const std::vector<graph::Episode>& train, int size) {
+std::uint64_t augment_seed(std::uint64_t seed) { return seed ^ 0xA5A5A5A55A5A5A5Aull; }
+
+std::vector<graph::Episode> DataOrder::next_batch(const std::vector<graph::Episode>& episodes, int size) {
   std::vector<graph::Episode> batch;
   while (batch.size() < static_cast<std::size_t>(size)) {
     if (position == order.size()) {
-      order.resize(train.size());
+      order.resize(episodes.size());
       for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int64_t>(i);
       for (std::size_t i = order.size(); i > 1; --i)
-        std::swap(order[i - 1], order[graph::uniform_below(data_rng, i)]);
+        std::swap(order[i - 1], order[graph::uniform_below(rng, i)]);
       position = 0;
     }
-    batch.push_back(train[static_cast<std::size_t>(order[position++])]);
+    batch.push_back(episodes[static_cast<std::size_t>(order[position++])]);
   }
   return batch;
 }
 
+void DataOrder::write(CheckpointWriter& w, const std::string& prefix) const {
+  std::ostringstream text;
+  text << rng;
+  w.string(prefix + "data_rng", text.str());
+  w.tensor(prefix + "order", torch::tensor(order, torch::kLong));
+  w.integer(prefix + "position", static_cast<std::int64_t>(this->position));
+}
+
+DataOrder DataOrder::read(CheckpointReader& r, const std::string& prefix, std::size_t size) {
+  const std::string& path = r.file();
+  DataOrder d(0);
+  const auto position = r.integer(prefix + "position");
+  const auto order = r.tensor(prefix + "order");
+  std::istringstream rng_text(r.string(prefix + "data_rng"));
+  if (!(rng_text >> d.rng)) throw Error(path, prefix + "data_rng", "unreadable generator state");
+  if (order.scalar_type() != torch::kLong || order.dim() != 1)
+    throw Error(path, prefix + "order", "not a list of episode indices");
+  d.order.assign(order.data_ptr<std::int64_t>(), order.data_ptr<std::int64_t>() + order.numel());
+  if (position < 0 || static_cast<std::size_t>(position) > d.order.size())
+    throw Error(path, prefix + "position", "beyond the stored data order");
+  d.position = static_cast<std::size_t>(position);
+  for (auto i : d.order)
+    if (i < 0 || static_cast<std::size_t>(i) >= size)
+      throw Error(path, prefix + "order", "refers to episodes this training set does not have");
+  return d;
+}
+
 void TrainingProgress::write(CheckpointWriter& w) const {
   w.integer("trainer/iteration", iteration);
-  std::ostringstream rng;
-  rng << data_rng;
-  w.string("trainer/data_rng", rng.str());
-  w.tensor("trainer/order", torch::tensor(order, torch::kLong));
-  w.integer("trainer/position", static_cast<std::int64_t>(position));
+  data.write(w, "trainer/");
+  if (augment) augment->write(w, "trainer/augment/");
   w.tensor("trainer/dropout_rng", dropout_rng);
 }
 
-TrainingProgress TrainingProgress::read(CheckpointReader& r, std::size_t train_size) {
+TrainingProgress TrainingProgress::read(CheckpointReader& r, std::size_t train_size,
+                                        std::size_t augment_size) {
   const std::string& path = r.file();
   TrainingProgress p(0);
   p.iteration = r.integer("trainer/iteration");
-  const auto position = r.integer("trainer/position");
-  const auto order = r.tensor("trainer/order");
+  p.data = DataOrder::read(r, "trainer/", train_size);
+  if (augment_size > 0) {
+    if (!r.contains("trainer/augment/data_rng"))
+      throw Error(path, "trainer/augment", "the checkpoint was trained without augmentation");
+    p.augment = DataOrder::read(r, "trainer/augment/", augment_size);
+  } else if (r.contains("trainer/augment/data_rng")) {
+    throw Error(path, "trainer/augment", "the checkpoint was trained with augmentation (give --augment)");
+  }
   p.dropout_rng = r.tensor("trainer/dropout_rng");
-  std::istringstream rng_text(r.string("trainer/data_rng"));
-  if (!(rng_text >> p.data_rng)) throw Error(path, "trainer/data_rng", "unreadable generator state");
-  if (order.scalar_type() != torch::kLong || order.dim() != 1)
-    throw Error(path, "trainer/order", "not a list of episode indices");
-  p.order.assign(order.data_ptr<std::int64_t>(), order.data_ptr<std::int64_t>() + order.numel());
-  if (position < 0 || static_cast<std::size_t>(position) > p.order.size())
-    throw Error(path, "trainer/position", "beyond the stored data order");
-  p.position = static_cast<std::size_t>(position);
-  for (auto i : p.order)
-    if (i < 0 || static_cast<std::size_t>(i) >= train_size)
-      throw Error(path, "trainer/order", "refers to episodes this training set does not have");
   try {
     at::detail::createCPUGenerator().set_state(p.dropout_rng);
   } catch (const c10::Error&) {

@@ -11,6 +11,7 @@
 #include <avln/graph/data/dataset.hpp>
 #include <avln/policy/follower.hpp>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -19,24 +20,46 @@ namespace avln::policy::detail {
 class CheckpointWriter;
 class CheckpointReader;
 
+// Shuffled passes over a set of episodes.
+struct DataOrder {
+  explicit DataOrder(std::uint64_t seed) : rng(seed) {}
+
+  std::mt19937_64 rng;
+  std::vector<std::int64_t> order;  // shuffled episode indices of the current pass
+  std::size_t position = 0;
+
+  // The next `size` episodes of the shuffled passes over `episodes` (a new pass: Fisher-Yates with our
+  // own bounded draw).
+  std::vector<graph::Episode> next_batch(const std::vector<graph::Episode>& episodes, int size);
+  // "<prefix>data_rng", "<prefix>order", "<prefix>position".
+  void write(CheckpointWriter& writer, const std::string& prefix) const;
+  // Reads and checks those entries against a set of `size` episodes.
+  static DataOrder read(CheckpointReader& reader, const std::string& prefix, std::size_t size);
+};
+
 struct TrainingProgress {
   explicit TrainingProgress(std::uint64_t seed);
 
-  std::mt19937_64 data_rng;
-  std::vector<std::int64_t> order;  // shuffled episode indices of the current pass
-  std::size_t position = 0;
+  DataOrder data;
+  std::optional<DataOrder> augment;  // the augmentation set's order, when a trainer has one
   long long iteration = 0;
   torch::Tensor dropout_rng;  // the trainer's generator stream (GeneratorStreamScope)
 
-  // The next `size` episodes of the shuffled passes over `train` (a new pass: Fisher-Yates with our
-  // own bounded draw).
-  std::vector<graph::Episode> next_batch(const std::vector<graph::Episode>& train, int size);
-  // "trainer/iteration", "trainer/data_rng", "trainer/order", "trainer/position", "trainer/dropout_rng".
+  // The next `size` training episodes.
+  std::vector<graph::Episode> next_batch(const std::vector<graph::Episode>& train, int size) {
+    return data.next_batch(train, size);
+  }
+  // "trainer/iteration", "trainer/dropout_rng", the training order under "trainer/" and the
+  // augmentation order under "trainer/augment/".
   void write(CheckpointWriter& writer) const;
-  // Reads and checks those entries against a training set of `train_size` episodes; throws
-  // policy::Error naming the file and the entry.
-  static TrainingProgress read(CheckpointReader& reader, std::size_t train_size);
+  // Reads and checks those entries against a training set of `train_size` episodes (and an
+  // augmentation set of `augment_size`, 0: none); throws policy::Error naming the file and the entry.
+  static TrainingProgress read(CheckpointReader& reader, std::size_t train_size,
+                               std::size_t augment_size = 0);
 };
+
+// The seed of an augmentation set's data order.
+std::uint64_t augment_seed(std::uint64_t seed);
 
 // Throws policy::Error naming `file` unless the stored follower config equals `mine` (vocabulary,
 // sizes, observations).

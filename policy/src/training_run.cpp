@@ -83,8 +83,17 @@ std::vector<graph::EpisodeResult> run_follower(Follower& follower, const graph::
   return nav.run_all(episodes, batch);
 }
 
-RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& validation,
+RunSummary run_training(NavigationTrainer& trainer, const std::vector<ValidationSet>& validation,
                         const Validator& validator, const RunOptions& o, std::ostream& progress) {
+  const SetValidator metrics = [&](const ValidationSet& set) {
+    const auto score = validator(set, trainer.validate(set.episodes, o.validation_batch));
+    return std::vector<Metric>{{"success_rate", "SR", score.success_rate}, {"spl", "SPL", score.spl}};
+  };
+  return run_training(static_cast<Trainer&>(trainer), validation, metrics, o, progress);
+}
+
+RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& validation,
+                        const SetValidator& validator, const RunOptions& o, std::ostream& progress) {
   prepare_dir(o);
   const auto checkpoint = o.dir / "checkpoint.pt";
   const auto best_file = o.dir / "best.json";
@@ -101,9 +110,14 @@ RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& vali
       summary.best_iteration =
           avln::detail::integer<Error>(avln::detail::field<Error>(obj, "iteration", best_file.string(), ""),
                                        best_file.string(), "iteration");
-      summary.best_success_rate =
-          avln::detail::number<Error>(avln::detail::field<Error>(obj, "success_rate", best_file.string(), ""),
-                                      best_file.string(), "success_rate");
+      // Files written before the metric was named hold success_rate.
+      const std::string key =
+          avln::detail::has_field(obj, "metric")
+              ? avln::detail::string<Error>(avln::detail::field<Error>(obj, "metric", best_file.string(), ""),
+                                            best_file.string(), "metric")
+              : std::string("success_rate");
+      summary.best_score = avln::detail::number<Error>(
+          avln::detail::field<Error>(obj, key.c_str(), best_file.string(), ""), best_file.string(), key);
     }
     if (o.progress_style != graph::ProgressStyle::quiet)
       progress << "resumed " << o.dir.string() << " at iteration " << trainer.iteration() << "\n";
@@ -133,39 +147,41 @@ RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& vali
     const auto n = static_cast<double>(it - reported_at);
     const double rate = n / std::max(window, 1e-9);
     avln::detail::JsonWriter line;
-    line.raw("{").key("iteration").num(it).raw(", ").key("imitation").num(sum.imitation / n).raw(", ");
-    line.key("a2c").num(sum.a2c / n).raw(", ");
+    line.raw("{").key("iteration").num(it).raw(", ");
+    if (trainer.navigates())
+      line.key("imitation").num(sum.imitation / n).raw(", ").key("a2c").num(sum.a2c / n).raw(", ");
     if (trainer.explores()) {
       line.key("exploration_imitation").num(sum.exploration_imitation / n).raw(", ");
       line.key("exploration_a2c").num(sum.exploration_a2c / n).raw(", ");
     }
     line.key("loss").num(sum.total / n).raw(", ");
     line.key("it_per_s").num(rate).raw(", ").key("elapsed_s").num(elapsed);
-    std::string text = fmt::format("il {:.4f}  a2c {:.4f}", sum.imitation / n, sum.a2c / n);
+    std::string text = trainer.navigates()
+                           ? fmt::format("il {:.4f}  a2c {:.4f}", sum.imitation / n, sum.a2c / n)
+                           : fmt::format("loss {:.4f}", sum.total / n);
     if (trainer.explores())
       text += fmt::format("  exp il {:.4f}  exp a2c {:.4f}", sum.exploration_imitation / n,
                           sum.exploration_a2c / n);
     if (validate) {
       line.raw(", ").key("val").raw("{");
       for (std::size_t v = 0; v < validation.size(); ++v) {
-        const auto results = trainer.validate(validation[v].episodes, o.validation_batch);
-        const auto score = validator(validation[v], results);
+        const auto metrics = validator(validation[v]);
+        if (metrics.empty()) throw Error(o.dir.string(), validation[v].name, "the validator gave no metric");
         if (v) line.raw(", ");
-        line.key(validation[v].name).raw("{").key("success_rate").num(score.success_rate).raw(", ");
-        line.key("spl").num(score.spl).raw("}");
-        text += fmt::format("  {} SR {:.3f} SPL {:.3f}", validation[v].name, score.success_rate, score.spl);
-        if (v == 0 && score.success_rate > summary.best_success_rate) {
-          summary.best_success_rate = score.success_rate;
+        line.key(validation[v].name).raw("{");
+        text += "  " + validation[v].name;
+        for (std::size_t k = 0; k < metrics.size(); ++k) {
+          line.key(metrics[k].key).num(metrics[k].value).raw(k + 1 < metrics.size() ? ", " : "}");
+          text += fmt::format(" {} {:.3f}", metrics[k].label, metrics[k].value);
+        }
+        const auto& first = metrics.front();
+        if (v == 0 && first.value > summary.best_score) {
+          summary.best_score = first.value;
           summary.best_iteration = it;
           trainer.save_model(o.dir / "best.pt");
           avln::detail::JsonWriter best;
-          best.raw("{")
-              .key("iteration")
-              .num(it)
-              .raw(", ")
-              .key("success_rate")
-              .num(score.success_rate)
-              .raw("}\n");
+          best.raw("{").key("iteration").num(it).raw(", ").key("metric").str(first.key).raw(", ");
+          best.key(first.key).num(first.value).raw("}\n");
           graph::write_text_file_atomic(best_file, best.take());
           text += " (best)";
         }

@@ -242,3 +242,48 @@ TEST(TrainerRealData, ImitationReducesTheLossOnRealEpisodes) {
 
 }  // namespace
 }  // namespace avln::policy
+
+namespace avln::policy {
+namespace {
+
+TEST(TrainerAugmentation, AlternatesBatchesAndResumesBitExactly) {
+  const auto& w = test::policy_world();
+  const auto train = test::episodes(w.train, 8);
+  const Augmentation augment{test::episodes(w.train, 6, 9), 0.6};
+  const auto dir = test::temp_dir("trainer_augment");
+  auto plain = test::small_follower(w);
+  auto augmented = test::small_follower(w);
+  FollowerTrainer p(plain, w.scans, w.features(), train, options());
+  FollowerTrainer a(augmented, w.scans, w.features(), train, options(), augment);
+  // Iteration 0 takes the same ground-truth batch; iteration 1 the augmentation set's.
+  p.step();
+  a.step();
+  plain.save(dir / "p1.pt");
+  augmented.save(dir / "a1.pt");
+  EXPECT_EQ(graph::read_text_file(dir / "p1.pt"), graph::read_text_file(dir / "a1.pt"));
+  p.step();
+  a.step();
+  plain.save(dir / "p2.pt");
+  augmented.save(dir / "a2.pt");
+  EXPECT_NE(graph::read_text_file(dir / "p2.pt"), graph::read_text_file(dir / "a2.pt"));
+  a.save_checkpoint(dir / "checkpoint.pt");
+  p.save_checkpoint(dir / "plain.pt");
+  for (int i = 0; i < 3; ++i) a.step();
+  auto resumed = test::small_follower(w, 42);
+  FollowerTrainer r(resumed, w.scans, w.features(), train, options(), augment);
+  r.load_checkpoint(dir / "checkpoint.pt");
+  for (int i = 0; i < 3; ++i) r.step();
+  augmented.save(dir / "a5.pt");
+  resumed.save(dir / "r5.pt");
+  EXPECT_EQ(graph::read_text_file(dir / "a5.pt"), graph::read_text_file(dir / "r5.pt"));
+  // A checkpoint without augmentation, and the reverse, are refused.
+  EXPECT_THROW(r.load_checkpoint(dir / "plain.pt"), Error);
+  EXPECT_THROW(p.load_checkpoint(dir / "checkpoint.pt"), Error);
+  Augmentation other = augment;
+  other.episodes.pop_back();
+  FollowerTrainer o(resumed, w.scans, w.features(), train, options(), other);
+  EXPECT_THROW(o.load_checkpoint(dir / "checkpoint.pt"), Error);
+}
+
+}  // namespace
+}  // namespace avln::policy

@@ -83,7 +83,7 @@ struct ActiveTrainOptions {
   static ActiveTrainOptions from_json(const std::string& json, const std::string& source);
 };
 
-class ActiveTrainer final : public Trainer {
+class ActiveTrainer final : public NavigationTrainer {
  public:
   // The referenced objects must outlive the trainer. Throws policy::Error as FollowerTrainer's, and for
   // max_exploration_steps below 1.

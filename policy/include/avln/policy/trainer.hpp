@@ -91,8 +91,7 @@ struct IterationLosses {
   double exploration_a2c = 0;
 };
 
-// What policy::run_training drives: the iterations of one model's training, its checkpoints, and
-// the argmax trajectories that validate it.
+// What policy::run_training drives: the iterations of one model's training and its checkpoints.
 class Trainer {
  public:
   virtual ~Trainer() = default;
@@ -100,10 +99,18 @@ class Trainer {
   virtual long long iteration() const noexcept = 0;
   // Whether the losses have exploration terms (logged only then).
   virtual bool explores() const noexcept { return false; }
+  // Whether the losses are a policy's imitation and A2C terms (logged as such); otherwise only the
+  // total is (the speaker's cross-entropy).
+  virtual bool navigates() const noexcept { return true; }
   virtual void save_checkpoint(const std::filesystem::path& file) const = 0;
   virtual void load_checkpoint(const std::filesystem::path& file) = 0;
   // The model alone, as its own load() reads it (a run's best.pt).
   virtual void save_model(const std::filesystem::path& file) const = 0;
+};
+
+// A trainer of a navigating model, validated by the argmax trajectories it walks.
+class NavigationTrainer : public Trainer {
+ public:
   // The model's argmax trajectories on `episodes` in evaluation mode (its mode restored afterwards).
   virtual std::vector<graph::EpisodeResult> validate(std::span<const graph::Episode> episodes,
                                                      std::size_t batch) = 0;
@@ -114,17 +121,26 @@ class Trainer {
 void check_observations(const graph::ScanSet& scans, const planners::ObservationSource& observations,
                         std::span<const graph::Episode> episodes, const std::string& source);
 
-class FollowerTrainer final : public Trainer {
+// Back-translated (speaker-written) training data, EnvDrop style: the trainer alternates a batch of the
+// training set (even iterations) and a batch of these episodes (odd iterations), each with its own
+// shuffled order; in mix feedback the augmented batches weigh imitation by ml_weight (EnvDrop 0.6,
+// the ground-truth batches keep TrainOptions::ml_weight, 0.2).
+struct Augmentation {
+  std::vector<graph::Episode> episodes;
+  double ml_weight = 0.6;
+};
+
+class FollowerTrainer final : public NavigationTrainer {
  public:
   // The referenced objects must outlive the trainer. Throws policy::Error for an empty training set,
-  // an episode without a goal, or observations whose size differs from the follower's.
+  // an episode without a goal (in either set), or observations whose size differs from the follower's.
   FollowerTrainer(Follower& follower, const graph::ScanSet& scans,
                   const planners::ObservationSource& observations, std::vector<graph::Episode> train,
-                  TrainOptions options);
+                  TrainOptions options, Augmentation augment = {});
   FollowerTrainer(Follower&, const graph::ScanSet&&, const planners::ObservationSource&,
-                  std::vector<graph::Episode>, TrainOptions) = delete;
+                  std::vector<graph::Episode>, TrainOptions, Augmentation = {}) = delete;
   FollowerTrainer(Follower&, const graph::ScanSet&, const planners::ObservationSource&&,
-                  std::vector<graph::Episode>, TrainOptions) = delete;
+                  std::vector<graph::Episode>, TrainOptions, Augmentation = {}) = delete;
   ~FollowerTrainer() override;
 
   // One iteration: the rollouts of options.feedback on the next batch, one optimizer step. On an

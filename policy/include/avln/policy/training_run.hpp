@@ -36,6 +36,14 @@ struct ValidationScore {
 using Validator =
     std::function<ValidationScore(const ValidationSet&, const std::vector<graph::EpisodeResult>&)>;
 
+// One validation figure: its log key ("success_rate", "bleu"), its screen label ("SR", "BLEU").
+struct Metric {
+  std::string key, label;
+  double value = 0;
+};
+// The figures of a model on one validation set; the first one picks best.pt (higher is better).
+using SetValidator = std::function<std::vector<Metric>(const ValidationSet&)>;
+
 struct RunOptions {
   std::filesystem::path dir;
   long long iterations = 1000;     // total, counting those of a resumed run
@@ -52,14 +60,19 @@ struct RunOptions {
 struct RunSummary {
   long long iterations = 0;
   long long best_iteration = -1;
-  double best_success_rate = -1;  // of the first validation set
-  double seconds = 0;             // of this invocation
+  double best_score = -1;  // the first metric on the first validation set (SR for navigation)
+  double seconds = 0;      // of this invocation
 };
 
 // Throws policy::Error naming the folder when it holds another run (or any run, without resume or
 // overwrite), when resuming without run.json or without checkpoint.pt, or for validate_every,
-// report_every or validation_batch below 1. Best = highest SR on the first validation set.
+// report_every or validation_batch below 1. Best = highest first metric on the first validation set,
+// kept in best.json as {"iteration", "metric": its key, <key>: its value}.
 RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& validation,
+                        const SetValidator& validator, const RunOptions& options, std::ostream& progress);
+// A navigating model: the metrics are the validator's SR ("success_rate") and SPL ("spl") of the
+// trainer's argmax trajectories (in batches of options.validation_batch).
+RunSummary run_training(NavigationTrainer& trainer, const std::vector<ValidationSet>& validation,
                         const Validator& validator, const RunOptions& options, std::ostream& progress);
 
 // The argmax trajectories of the follower on `episodes` (evaluation mode; the follower's mode is

@@ -1,0 +1,181 @@
+// `avln train speaker`, `avln speaker bleu`, `avln speak` and `avln train follower --augment` on the small
+// synthetic world: a run, its BLEU, spoken routes that load and train, and the refusals (checkpoints of
+// the other kind, unknown viewpoints, routes that are not shortest paths, existing outputs).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <avln/graph/data/dataset.hpp>
+#include <avln/graph/data/r2r_json.hpp>
+#include <avln/graph/io.hpp>
+#include <filesystem>
+
+#include "cli_runner.hpp"
+#include "small_follower.hpp"
+#include "small_world.hpp"
+#include "test_data.hpp"
+
+#ifdef AVLN_TEST_POLICY_COMMANDS
+namespace avln::test {
+namespace {
+
+const std::filesystem::path& small_speaker_run() {
+  static const std::filesystem::path run = [] {
+    const auto w = small_world();
+    const auto out = temp_dir("small_speaker") / "run";
+    const auto r = run_cli({"train",
+                            "speaker",
+                            "--data",
+                            w.string(),
+                            "--train",
+                            (w / "R2R" / "R2R_train.json").string(),
+                            "--val",
+                            (w / "R2R" / "R2R_val_seen.json").string(),
+                            "--out",
+                            out.string(),
+                            "--iters",
+                            "4",
+                            "--val-every",
+                            "2",
+                            "--batch",
+                            "4",
+                            "--hidden",
+                            "16",
+                            "--embedding",
+                            "8",
+                            "--min-count",
+                            "1",
+                            "--object-min-count",
+                            "1"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("R2R_val_seen BLEU"), std::string::npos) << r.out;
+    return out;
+  }();
+  return run;
+}
+
+// `args` with the value of `option` replaced.
+std::vector<std::string> with(std::vector<std::string> args, const std::string& option,
+                              const std::string& value) {
+  const auto it = std::find(args.begin(), args.end(), option);
+  EXPECT_NE(it, args.end()) << option;
+  if (it != args.end()) *(it + 1) = value;
+  return args;
+}
+
+std::vector<std::string> speak_args(const std::filesystem::path& routes, const std::filesystem::path& out) {
+  return {"speak",
+          "--checkpoint",
+          (small_speaker_run() / "best.pt").string(),
+          "--data",
+          small_world().string(),
+          "--routes",
+          routes.string(),
+          "--out",
+          out.string(),
+          "--quiet"};
+}
+
+TEST(SpeakerCli, TrainsAndScoresBleu) {
+  const auto& run = small_speaker_run();
+  for (const char* file : {"run.json", "log.jsonl", "checkpoint.pt", "best.pt", "best.json"})
+    EXPECT_TRUE(std::filesystem::exists(run / file)) << file;
+  EXPECT_NE(graph::read_text_file(run / "best.json").find("\"metric\": \"bleu\""), std::string::npos);
+  EXPECT_NE(graph::read_text_file(run / "log.jsonl").find("\"R2R_val_seen\": {\"bleu\": "),
+            std::string::npos);
+  const auto w = small_world();
+  const auto b = run_cli({"speaker", "bleu", "--checkpoint", (run / "best.pt").string(), "--data", w.string(),
+                          "--episodes", (w / "R2R" / "R2R_val_seen.json").string(), "--json"});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(b.out.rfind("{\"bleu\": ", 0), 0u) << b.out;
+  EXPECT_NE(b.out.find("\"brevity_penalty\""), std::string::npos) << b.out;
+}
+
+TEST(SpeakerCli, SpeaksRoutesThatLoadAndTrainAFollower) {
+  const auto w = small_world();
+  const auto out = temp_dir("speaker_cli_speak");
+  const auto routes = w / "R2R" / "R2R_val_unseen.json";  // shortest paths of the held-out house
+  const auto r = run_cli(speak_args(routes, out / "spoken.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto spoken = graph::Dataset::load(out / "spoken.json");
+  const auto original = graph::Dataset::load(routes);
+  ASSERT_EQ(spoken.paths().size(), original.paths().size());
+  for (std::size_t i = 0; i < spoken.paths().size(); ++i) {
+    EXPECT_EQ(spoken.paths()[i].path, original.paths()[i].path);
+    EXPECT_EQ(spoken.paths()[i].instructions.size(), 1u);
+  }
+  // Same arguments, same bytes; sampling gives --count instructions per route, per seed.
+  ASSERT_EQ(run_cli(speak_args(routes, out / "again.json")).exit_code, 0);
+  EXPECT_EQ(graph::read_text_file(out / "spoken.json"), graph::read_text_file(out / "again.json"));
+  auto sample = speak_args(routes, out / "sampled.json");
+  sample.insert(sample.end(), {"--sample", "--count", "2", "--seed", "3", "--max-length", "6"});
+  ASSERT_EQ(run_cli(sample).exit_code, 0);
+  const auto sampled = graph::Dataset::load(out / "sampled.json");
+  for (const auto& p : sampled.paths()) EXPECT_EQ(p.instructions.size(), 2u);
+  // The spoken routes augment a follower's training (alternate batches).
+  auto train = with(small_follower_args(out / "augmented", "1"), "--iters", "3");
+  train.insert(train.end(), {"--augment", (out / "spoken.json").string()});
+  const auto t = run_cli(train);
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("(+ " + std::to_string(original.paths().size()) + " augmented)"), std::string::npos)
+      << t.out;
+  EXPECT_NE(graph::read_text_file(out / "augmented" / "run.json").find("\"augment\""), std::string::npos);
+  // Resuming without the augmentation is refused.
+  auto resume = with(small_follower_args(out / "augmented", "1"), "--iters", "4");
+  resume.push_back("--resume");
+  EXPECT_EQ(run_cli(resume).exit_code, 1);
+}
+
+TEST(SpeakerCli, RefusesBadRoutesAndCheckpointsOfTheOtherKind) {
+  const auto w = small_world();
+  const auto out = temp_dir("speaker_cli_bad");
+  const auto original = graph::Dataset::load(w / "R2R" / "R2R_val_unseen.json");
+  auto records = original.paths();
+  // A detour: start -> second -> start -> ... is a walk on the graph but no shortest path.
+  auto& p = records.front().path;
+  p.insert(p.begin() + 1, {p[1], p[0]});
+  graph::write_text_file_atomic(out / "detour.json", graph::r2r_json(records));
+  const auto d = run_cli(speak_args(out / "detour.json", out / "spoken.json"));
+  EXPECT_EQ(d.exit_code, 1);
+  EXPECT_NE(
+      d.err.find("detour.json: path_id " + std::to_string(records.front().path_id) + ": not a shortest path"),
+      std::string::npos)
+      << d.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "spoken.json"));
+  auto any = speak_args(out / "detour.json", out / "spoken.json");
+  any.push_back("--allow-any-path");
+  EXPECT_EQ(run_cli(any).exit_code, 0);
+  // An existing output is kept without --overwrite.
+  const auto before = graph::read_text_file(out / "spoken.json");
+  const auto again = run_cli(speak_args(w / "R2R" / "R2R_val_unseen.json", out / "spoken.json"));
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.err.find("exists (use --overwrite"), std::string::npos) << again.err;
+  EXPECT_EQ(graph::read_text_file(out / "spoken.json"), before);
+  // An unknown viewpoint names the file and the record.
+  records = original.paths();
+  records.front().path.back() = "no-such-viewpoint";
+  graph::write_text_file_atomic(out / "unknown.json", graph::r2r_json(records));
+  const auto u = run_cli(speak_args(out / "unknown.json", out / "u.json"));
+  EXPECT_EQ(u.exit_code, 1);
+  EXPECT_NE(u.err.find("unknown.json"), std::string::npos) << u.err;
+  EXPECT_NE(u.err.find("no-such-viewpoint"), std::string::npos) << u.err;
+  // A follower where a speaker is expected, and the reverse.
+  auto follower = speak_args(w / "R2R" / "R2R_val_unseen.json", out / "f.json");
+  follower[2] = small_follower_checkpoint().string();
+  const auto f = run_cli(follower);
+  EXPECT_EQ(f.exit_code, 1);
+  EXPECT_NE(f.err.find(small_follower_checkpoint().string()), std::string::npos) << f.err;
+  const auto s = run_cli({"run", "--checkpoint", (small_speaker_run() / "best.pt").string(), "--data",
+                          w.string(), "--episodes", (w / "R2R" / "R2R_val_unseen.json").string(), "--out",
+                          (out / "results.json").string()});
+  EXPECT_EQ(s.exit_code, 1);
+  EXPECT_NE(s.err.find("best.pt"), std::string::npos) << s.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "results.json"));
+  // Several instructions need sampling.
+  auto count = speak_args(w / "R2R" / "R2R_val_unseen.json", out / "c.json");
+  count.insert(count.end(), {"--count", "2"});
+  EXPECT_EQ(run_cli(count).exit_code, 1);
+}
+
+}  // namespace
+}  // namespace avln::test
+#endif
