@@ -36,6 +36,8 @@ avln_add_test_suite(graph avln::synthetic)
 target_include_directories(graph_tests PRIVATE ${PROJECT_SOURCE_DIR}/graph/src)
 avln_add_test_suite(evaluation avln::evaluation avln::synthetic)
 avln_add_test_suite(planners avln::planners avln::evaluation avln::synthetic)
+# The beam search's frontier is private to avln::planners (planners/src/beam_frontier.hpp).
+target_include_directories(planners_tests PRIVATE ${PROJECT_SOURCE_DIR}/planners/src)
 avln_add_test_suite(continuous avln::continuous avln::synthetic)
 avln_add_test_suite(examples avln::synthetic)
 if(TARGET avln::policy)
