@@ -54,6 +54,10 @@ struct RunCliOptions {
   std::string thresholds = kReleasedEntropyThresholds;
   bool drop_stop_step_exploration = false;
   std::string stats;  // STATS.json
+  // Beam search (planners::BeamSearch): candidates per episode; 0 when --beam is not given.
+  int beam = 0;
+  bool beam_given = false;
+  std::string candidates_out;  // CANDIDATES.json: every route the search found
 };
 
 // Trains into o.out, printing progress; throws avln::Error on bad input.

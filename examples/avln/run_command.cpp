@@ -1,5 +1,7 @@
 // `avln run`: a trained follower or active agent (checkpoint) on R2R-format episodes, writing official
-// results; with exploration (--explore, or an active agent), planners::ActiveNavigator and its statistics.
+// results; with exploration (--explore, or an active agent), planners::ActiveNavigator and its statistics;
+// with --beam N, planners::BeamSearch (a follower only), the listener's best route and the honest
+// trajectory (search walk included).
 #include <algorithm>
 #include <avln/evaluation/error.hpp>
 #include <avln/evaluation/evaluator.hpp>
@@ -7,7 +9,9 @@
 #include <avln/graph/data/dataset.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/planners/active_navigator.hpp>
+#include <avln/planners/beam_search.hpp>
 #include <avln/planners/exploration_stats.hpp>
+#include <avln/planners/route_ranking.hpp>
 #include <avln/policy/active_agent.hpp>
 #include <avln/policy/checkpoint_kind.hpp>
 #include <avln/policy/error.hpp>
@@ -57,6 +61,53 @@ std::optional<planners::ActiveOptions> active_options(const RunCliOptions& o, bo
   return a;
 }
 
+// The beam search's options from --beam, or nullopt without it; checked before anything is run or
+// written. Throws policy::Error naming the option.
+std::optional<planners::BeamOptions> beam_options(const RunCliOptions& o, bool active_checkpoint) {
+  if (!o.beam_given) {
+    if (!o.candidates_out.empty()) throw policy::Error("", "--candidates-out", "needs --beam");
+    return std::nullopt;
+  }
+  if (o.beam < 1) throw policy::Error("", "--beam", std::to_string(o.beam) + ": must be at least 1");
+  if (active_checkpoint)
+    throw policy::Error(
+        o.checkpoint, "--beam",
+        "beam search with an active agent's checkpoint is not supported yet (use a follower)");
+  if (!o.explore.empty())
+    throw policy::Error("", "--beam", "beam search with --explore is not supported yet");
+  return planners::BeamOptions{.candidates = o.beam, .max_steps = o.max_steps};
+}
+
+// Beam search over the follower; the honest trajectories of the listener's best routes (alpha 0).
+std::vector<graph::EpisodeResult> run_beam(policy::Follower& follower, const planners::BeamOptions& options,
+                                           const graph::ScanSet& scans,
+                                           const planners::ObservationSource& features,
+                                           std::span<const graph::Episode> episodes, const RunCliOptions& o,
+                                           std::string& summary) {
+  follower.set_training(false);
+  planners::BeamSearch beam(scans, follower, options, &features);
+  const auto found = beam.run_all(episodes, o.batch);
+  std::vector<graph::EpisodeResult> results;
+  results.reserve(found.size());
+  double candidates = 0, expansions = 0, walk = 0;
+  for (const auto& r : found) {
+    results.push_back(
+        {r.instr_id, planners::submitted_trajectory(r, planners::choose(r, 0.0), scans.scan(r.scan))});
+    candidates += static_cast<double>(r.candidates.size());
+    expansions += r.expansions;
+    walk += graph::geodesic_length(scans.paths(r.scan), r.search_walk);
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(found.size()));
+  char line[160];
+  std::snprintf(line, sizeof line,
+                "beam %d: %.2f routes and %.1f expansions per episode, search walk %.2f m per episode",
+                options.candidates, candidates / n, expansions / n, walk / n);
+  summary = line;
+  if (!o.candidates_out.empty())
+    graph::write_text_file_atomic(o.candidates_out, planners::beam_candidates_json(found, scans) + "\n");
+  return results;
+}
+
 // The model of a checkpoint, loaded with the encoder of its stored vocabulary: a follower, or an
 // active agent (the follower's network and the learned explorer).
 struct Model {
@@ -90,9 +141,12 @@ Model load_model(const std::string& checkpoint, bool active) {
 std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
   refuse_existing_output(o.out, o.overwrite, "--out");
   refuse_existing_output(o.stats, o.overwrite, "--stats");
+  refuse_existing_output(o.candidates_out, o.overwrite, "--candidates-out");
   policy::configure_process_runtime(o.threads);
   const bool active_checkpoint = policy::checkpoint_kind(o.checkpoint) == "active";
-  const auto active = active_options(o, active_checkpoint);  // checked before anything is run or written
+  // Checked before anything is run or written.
+  const auto beam = beam_options(o, active_checkpoint);
+  const auto active = active_options(o, active_checkpoint);
   const std::filesystem::path data = o.data;
   const auto dataset = graph::Dataset::load(o.episodes);
   const auto scans = graph::ScanSet::load(data / "connectivity", dataset.scans());
@@ -108,7 +162,11 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<graph::EpisodeResult> results;
   std::optional<planners::ExplorationStats> stats;
-  if (!active) {
+  std::string beam_line;
+  if (beam) {
+    results =
+        run_beam(*model.follower, *beam, scans, *observations.features, dataset.episodes(), o, beam_line);
+  } else if (!active) {
     results = policy::run_follower(*model.follower, scans, *observations.features, dataset.episodes(),
                                    o.batch, o.max_steps);
   } else {
@@ -127,6 +185,7 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
   evaluation::write_results(o.out, results);
   std::printf("%zu episodes in %.2f s (%.1f episodes/s) -> %s\n", results.size(), seconds,
               static_cast<double>(results.size()) / seconds, o.out.c_str());
+  if (!beam_line.empty()) std::printf("%s\n", beam_line.c_str());
   if (stats) {
     stats->print(stdout);
     if (!o.stats.empty()) graph::write_text_file_atomic(o.stats, stats->to_json() + "\n");
@@ -172,7 +231,15 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--drop-stop-step-exploration", o->drop_stop_step_exploration,
                 "leave the exploration of the stopping step out of the walk (the released code)");
   cmd->add_option("--stats", o->stats, "write the exploration statistics (JSON)");
-  cmd->callback([o] { run_checkpoint(*o); });
+  auto* beam = cmd->add_option("--beam", o->beam,
+                               "beam search (EnvDrop's route collection) for N routes per episode, then the "
+                               "follower's best; the results hold the search walk too (honest TL)");
+  cmd->add_option("--candidates-out", o->candidates_out,
+                  "with --beam: write every route found (instr_id, path, listener mean, end) as JSON");
+  cmd->callback([o, beam] {
+    o->beam_given = beam->count() > 0;
+    run_checkpoint(*o);
+  });
 }
 
 }  // namespace avln::cli
