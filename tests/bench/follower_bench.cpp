@@ -8,6 +8,7 @@
 #include <avln/graph/data/dataset.hpp>
 #include <avln/graph/data/tokenizer.hpp>
 #include <avln/graph/panorama.hpp>
+#include <avln/planners/beam_search.hpp>
 #include <avln/planners/navigator.hpp>
 #include <avln/policy/active_trainer.hpp>
 #include <avln/policy/instruction_encoder.hpp>
@@ -108,6 +109,25 @@ void BM_Inference(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations() * batch.size()), benchmark::Counter::kIsRate);
 }
 
+// Beam search (EnvDrop's route collection, N = 5 candidates) with the follower in evaluation mode, 64
+// training episodes in one lock-step batch; every expansion is one forked decoder step.
+void BM_BeamSearch(benchmark::State& state) {
+  policy::configure_process_runtime(1);
+  const auto& w = world();
+  auto f = w.follower();
+  const auto& episodes = w.train->episodes();
+  const std::span<const graph::Episode> batch(episodes.data(), 64);
+  planners::BeamSearch beam(*w.scans, f, {.candidates = 5}, &w.features);
+  std::size_t expansions = 0;
+  for (auto _ : state) {
+    const auto results = beam.run(batch);
+    for (const auto& r : results) expansions += static_cast<std::size_t>(r.expansions);
+  }
+  const auto n = static_cast<double>(state.iterations() * batch.size());
+  state.counters["episodes/s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+  state.counters["expansions/episode"] = static_cast<double>(expansions) / n;
+}
+
 // Mean steps per episode and candidates per step of the teacher rollouts (inputs of the Python peer).
 void BM_RolloutShape(benchmark::State& state) {
   const auto& w = world();
@@ -155,6 +175,7 @@ BENCHMARK(BM_TrainActiveTeacher)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)-
 BENCHMARK(BM_TrainActiveSampled)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_TrainMix)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_Inference)->Unit(benchmark::kMillisecond)->MinTime(5);
+BENCHMARK(BM_BeamSearch)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_RolloutShape)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
