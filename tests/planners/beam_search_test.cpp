@@ -6,11 +6,13 @@
 #include <rapidcheck/gtest.h>
 
 #include <avln/evaluation/evaluator.hpp>
+#include <avln/graph/data/dataset.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/planners/beam_search.hpp>
 #include <avln/planners/error.hpp>
 #include <avln/planners/movers.hpp>
 #include <avln/planners/navigator.hpp>
+#include <avln/planners/route_ranking.hpp>
 #include <cmath>
 #include <map>
 
@@ -401,6 +403,31 @@ TEST(BeamSearch, CandidatesJsonHoldsEveryRoute) {
       << json;
   EXPECT_NE(json.find("\"speaker_mean\": -1.5}]}\n]"), std::string::npos) << json;
   EXPECT_EQ(beam_candidates_json({}, scans), "[]");
+}
+
+// The real val_seen episodes under seeded random logits: every submitted trajectory passes the strict
+// evaluator, its TL is the search walk plus the chosen route, and no route is longer than the step limit.
+TEST(BeamSearch, RealValSeenTrajectoriesPassTheStrictEvaluator) {
+  AVLN_REQUIRE_DATA();
+  auto episodes = graph::Dataset::load(test::data_dir() / "R2R" / "R2R_val_seen.json").episodes();
+  episodes.resize(150);
+  const auto& scans = test::real_scans();
+  RandomScorer random(5);
+  const auto results = BeamSearch(scans, random, {.max_steps = 10}).run_all(episodes, 64);
+  const evaluation::Evaluator ev(scans, episodes, {.variant = evaluation::Variant::envdrop});
+  double walked = 0;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
+    ASSERT_EQ(r.candidates.size(), 5u) << r.instr_id;
+    const auto pick = choose(r, 0.0);
+    const auto m = ev.score(r.instr_id, submitted_trajectory(r, pick, scans.scan(r.scan)));
+    const double walk = graph::geodesic_length(scans.paths(r.scan), r.search_walk);
+    const double route = graph::geodesic_length(scans.paths(r.scan), r.candidates[*pick].path);
+    EXPECT_NEAR(m.tl, walk + route, 1e-9) << r.instr_id;
+    for (const auto& c : r.candidates) EXPECT_LE(c.path.size(), 11u);
+    walked += walk;
+  }
+  EXPECT_GT(walked, 0.0);
 }
 
 // On random scans with seeded random logits: the search walk is a walk of the scan from the start and
