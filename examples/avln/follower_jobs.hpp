@@ -58,6 +58,12 @@ struct RunCliOptions {
   int beam = 0;
   bool beam_given = false;
   std::string candidates_out;  // CANDIDATES.json: every route the search found
+  // Speaker rescoring of the beam's routes: alpha * speaker + (1 - alpha) * listener.
+  std::string speaker;  // SPEAKER.pt
+  double alpha = 0.5;   // EnvDrop's default; read only with --speaker
+  bool alpha_given = false;
+  std::string alpha_from;  // VAL.json: sweep alpha there (best SR) instead
+  std::string alpha_out;   // ALPHA.json: the alpha used, and its validation SR when swept
 };
 
 // Trains into o.out, printing progress; throws avln::Error on bad input.

@@ -3,6 +3,7 @@
 // with --beam N, planners::BeamSearch (a follower only), the listener's best route and the honest
 // trajectory (search walk included).
 #include <algorithm>
+#include <avln/detail/json.hpp>
 #include <avln/evaluation/error.hpp>
 #include <avln/evaluation/evaluator.hpp>
 #include <avln/evaluation/results.hpp>
@@ -18,6 +19,7 @@
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/observation_spec.hpp>
 #include <avln/policy/runtime.hpp>
+#include <avln/policy/speaker_route_scorer.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>
 #include <chrono>
@@ -66,9 +68,18 @@ std::optional<planners::ActiveOptions> active_options(const RunCliOptions& o, bo
 std::optional<planners::BeamOptions> beam_options(const RunCliOptions& o, bool active_checkpoint) {
   if (!o.beam_given) {
     if (!o.candidates_out.empty()) throw policy::Error("", "--candidates-out", "needs --beam");
+    if (!o.speaker.empty()) throw policy::Error("", "--speaker", "needs --beam");
     return std::nullopt;
   }
   if (o.beam < 1) throw policy::Error("", "--beam", std::to_string(o.beam) + ": must be at least 1");
+  if (!(o.alpha >= 0 && o.alpha <= 1))
+    throw policy::Error("", "--alpha", std::to_string(o.alpha) + ": must be in [0, 1]");
+  if (o.speaker.empty() && (o.alpha_given || !o.alpha_from.empty() || !o.alpha_out.empty()))
+    throw policy::Error("",
+                        o.alpha_given ? "--alpha" : (o.alpha_from.empty() ? "--alpha-out" : "--alpha-from"),
+                        "needs --speaker");
+  if (o.alpha_given && !o.alpha_from.empty())
+    throw policy::Error("", "--alpha", "give --alpha or --alpha-from, not both");
   if (active_checkpoint)
     throw policy::Error(
         o.checkpoint, "--beam",
@@ -78,30 +89,83 @@ std::optional<planners::BeamOptions> beam_options(const RunCliOptions& o, bool a
   return planners::BeamOptions{.candidates = o.beam, .max_steps = o.max_steps};
 }
 
-// Beam search over the follower; the honest trajectories of the listener's best routes (alpha 0).
+// The speaker that rescores the beam's routes, with its own observations over the run's scans.
+struct BeamSpeaker {
+  policy::Speaker speaker;
+  policy::BuiltObservations observations;
+};
+
+BeamSpeaker load_beam_speaker(const std::string& checkpoint, const std::filesystem::path& data,
+                              const graph::ScanSet& scans) {
+  auto speaker = policy::Speaker::load(checkpoint);
+  auto observations = policy::build_observations(speaker.config().observations, data / "BBox", scans);
+  if (observations.features->feature_size() != speaker.config().feature_size)
+    throw policy::Error(checkpoint, "observations", "feature size differs from the checkpoint's");
+  return {std::move(speaker), std::move(observations)};
+}
+
+// The routes of a beam search over `episodes`, rescored by the speaker when there is one.
+std::vector<planners::BeamResult> search(policy::Follower& follower, const planners::BeamOptions& options,
+                                         const graph::ScanSet& scans,
+                                         const planners::ObservationSource& features,
+                                         std::span<const graph::Episode> episodes, std::size_t batch,
+                                         BeamSpeaker* speaker) {
+  follower.set_training(false);
+  planners::BeamSearch beam(scans, follower, options, &features);
+  auto found = beam.run_all(episodes, batch);
+  if (speaker) {
+    policy::SpeakerRouteScorer scorer(speaker->speaker, scans, *speaker->observations.features);
+    for (std::size_t i = 0; i < found.size(); ++i) planners::rescore(found[i], scorer, episodes[i]);
+  }
+  return found;
+}
+
+// The alpha of --alpha-from: the sweep's best SR on that file's episodes.
+planners::AlphaChoice sweep_on(const std::string& file, policy::Follower& follower,
+                               const planners::BeamOptions& options, const graph::ScanSet& scans,
+                               const planners::ObservationSource& features, std::size_t batch,
+                               BeamSpeaker& speaker) {
+  const auto val = graph::Dataset::load(file);
+  val.validate(scans);
+  policy::check_observations(scans, features, val.episodes(), file);
+  const auto found = search(follower, options, scans, features, val.episodes(), batch, &speaker);
+  std::vector<std::vector<double>> distances;
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    const auto& e = val.episodes()[i];
+    if (!e.has_goal())
+      throw policy::Error(file, "instr_id " + e.instr_id, "--alpha-from needs episodes with goals");
+    const auto& scan = scans.scan(e.scan);
+    const auto goal = *scan.find(e.goal());
+    auto& d = distances.emplace_back();
+    for (const auto& c : found[i].candidates) d.push_back(scans.paths(e.scan).distance(c.end(), goal));
+  }
+  return planners::sweep_alpha(found, distances);
+}
+
+// Beam search over the follower; the honest trajectories of the best routes by alpha (0 without a
+// speaker: the listener's ranking).
 std::vector<graph::EpisodeResult> run_beam(policy::Follower& follower, const planners::BeamOptions& options,
                                            const graph::ScanSet& scans,
                                            const planners::ObservationSource& features,
                                            std::span<const graph::Episode> episodes, const RunCliOptions& o,
-                                           std::string& summary) {
-  follower.set_training(false);
-  planners::BeamSearch beam(scans, follower, options, &features);
-  const auto found = beam.run_all(episodes, o.batch);
+                                           BeamSpeaker* speaker, double alpha, std::string& summary) {
+  const auto found = search(follower, options, scans, features, episodes, o.batch, speaker);
   std::vector<graph::EpisodeResult> results;
   results.reserve(found.size());
   double candidates = 0, expansions = 0, walk = 0;
   for (const auto& r : found) {
     results.push_back(
-        {r.instr_id, planners::submitted_trajectory(r, planners::choose(r, 0.0), scans.scan(r.scan))});
+        {r.instr_id, planners::submitted_trajectory(r, planners::choose(r, alpha), scans.scan(r.scan))});
     candidates += static_cast<double>(r.candidates.size());
     expansions += r.expansions;
     walk += graph::geodesic_length(scans.paths(r.scan), r.search_walk);
   }
   const double n = std::max<double>(1.0, static_cast<double>(found.size()));
-  char line[160];
-  std::snprintf(line, sizeof line,
-                "beam %d: %.2f routes and %.1f expansions per episode, search walk %.2f m per episode",
-                options.candidates, candidates / n, expansions / n, walk / n);
+  char line[200];
+  std::snprintf(
+      line, sizeof line,
+      "beam %d: %.2f routes and %.1f expansions per episode, search walk %.2f m per episode, alpha %.2f",
+      options.candidates, candidates / n, expansions / n, walk / n, alpha);
   summary = line;
   if (!o.candidates_out.empty())
     graph::write_text_file_atomic(o.candidates_out, planners::beam_candidates_json(found, scans) + "\n");
@@ -142,6 +206,7 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
   refuse_existing_output(o.out, o.overwrite, "--out");
   refuse_existing_output(o.stats, o.overwrite, "--stats");
   refuse_existing_output(o.candidates_out, o.overwrite, "--candidates-out");
+  refuse_existing_output(o.alpha_out, o.overwrite, "--alpha-out");
   policy::configure_process_runtime(o.threads);
   const bool active_checkpoint = policy::checkpoint_kind(o.checkpoint) == "active";
   // Checked before anything is run or written.
@@ -149,7 +214,12 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
   const auto active = active_options(o, active_checkpoint);
   const std::filesystem::path data = o.data;
   const auto dataset = graph::Dataset::load(o.episodes);
-  const auto scans = graph::ScanSet::load(data / "connectivity", dataset.scans());
+  auto scan_names = dataset.scans();
+  if (!o.alpha_from.empty())
+    for (const auto& name : graph::Dataset::load(o.alpha_from).scans())
+      if (std::find(scan_names.begin(), scan_names.end(), name) == scan_names.end())
+        scan_names.push_back(name);
+  const auto scans = graph::ScanSet::load(data / "connectivity", scan_names);
   dataset.validate(scans);
   bool goals = !dataset.episodes().empty();
   for (const auto& e : dataset.episodes()) goals = goals && e.has_goal();
@@ -163,9 +233,26 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
   std::vector<graph::EpisodeResult> results;
   std::optional<planners::ExplorationStats> stats;
   std::string beam_line;
+  std::optional<BeamSpeaker> speaker;
+  if (beam && !o.speaker.empty()) speaker = load_beam_speaker(o.speaker, data, scans);
   if (beam) {
-    results =
-        run_beam(*model.follower, *beam, scans, *observations.features, dataset.episodes(), o, beam_line);
+    double alpha = speaker ? o.alpha : 0.0;
+    if (!o.alpha_from.empty()) {
+      const auto chosen =
+          sweep_on(o.alpha_from, *model.follower, *beam, scans, *observations.features, o.batch, *speaker);
+      alpha = chosen.alpha;
+      std::printf("alpha %.2f: SR %.4f on %s (sweep of 0..1 by 0.01)\n", chosen.alpha, chosen.success_rate,
+                  o.alpha_from.c_str());
+    }
+    if (!o.alpha_out.empty()) {
+      detail::JsonWriter w;
+      w.raw("{").key("alpha").num(alpha);
+      if (!o.alpha_from.empty()) w.raw(", ").key("from").str(o.alpha_from);
+      w.raw("}\n");
+      graph::write_text_file_atomic(o.alpha_out, w.take());
+    }
+    results = run_beam(*model.follower, *beam, scans, *observations.features, dataset.episodes(), o,
+                       speaker ? &*speaker : nullptr, alpha, beam_line);
   } else if (!active) {
     results = policy::run_follower(*model.follower, scans, *observations.features, dataset.episodes(),
                                    o.batch, o.max_steps);
@@ -236,8 +323,16 @@ void add_run_command(CLI::App& app) {
                                "follower's best; the results hold the search walk too (honest TL)");
   cmd->add_option("--candidates-out", o->candidates_out,
                   "with --beam: write every route found (instr_id, path, listener mean, end) as JSON");
-  cmd->callback([o, beam] {
+  cmd->add_option("--speaker", o->speaker,
+                  "with --beam: rescore the routes, alpha * mean speaker + (1 - alpha) * mean listener "
+                  "log-probability");
+  auto* alpha = cmd->add_option("--alpha", o->alpha, "speaker weight in [0, 1] (default 0.5)");
+  cmd->add_option("--alpha-from", o->alpha_from,
+                  "R2R-format validation file: the alpha of best SR there (0..1 by 0.01)");
+  cmd->add_option("--alpha-out", o->alpha_out, "write the alpha used (JSON)");
+  cmd->callback([o, beam, alpha] {
     o->beam_given = beam->count() > 0;
+    o->alpha_given = alpha->count() > 0;
     run_checkpoint(*o);
   });
 }

@@ -176,6 +176,61 @@ TEST(SpeakerCli, RefusesBadRoutesAndCheckpointsOfTheOtherKind) {
   EXPECT_EQ(run_cli(count).exit_code, 1);
 }
 
+std::vector<std::string> beam_args(const std::filesystem::path& out, std::vector<std::string> extra) {
+  const auto w = small_world();
+  std::vector<std::string> args{"run",
+                                "--checkpoint",
+                                small_follower_checkpoint().string(),
+                                "--data",
+                                w.string(),
+                                "--episodes",
+                                (w / "R2R" / "R2R_val_unseen.json").string(),
+                                "--out",
+                                (out / "results.json").string(),
+                                "--beam",
+                                "3"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+TEST(SpeakerCli, RescoresTheBeamWithAnAlphaSweptOnValidation) {
+  const auto w = small_world();
+  const auto out = temp_dir("speaker_cli_beam");
+  const auto speaker = (small_speaker_run() / "best.pt").string();
+  const auto r = run_cli(
+      beam_args(out, {"--speaker", speaker, "--alpha-from", (w / "R2R" / "R2R_val_seen.json").string(),
+                      "--alpha-out", (out / "alpha.json").string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(sweep of 0..1 by 0.01)"), std::string::npos) << r.out;
+  const auto alpha = graph::read_text_file(out / "alpha.json");
+  EXPECT_EQ(alpha.rfind("{\"alpha\": ", 0), 0u) << alpha;
+  EXPECT_NE(alpha.find("R2R_val_seen.json"), std::string::npos) << alpha;
+  EXPECT_TRUE(std::filesystem::exists(out / "results.json"));
+  const auto fixed = run_cli(beam_args(out, {"--speaker", speaker, "--alpha", "1", "--overwrite"}));
+  ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
+  EXPECT_NE(fixed.out.find("alpha 1.00"), std::string::npos) << fixed.out;
+}
+
+TEST(SpeakerCli, BadSpeakerOptionsOfTheBeamAreOneLineErrors) {
+  const auto out = temp_dir("speaker_cli_beam_bad");
+  const auto speaker = (small_speaker_run() / "best.pt").string();
+  const auto refused = [&](std::vector<std::string> args, const std::string& message) {
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 1) << message;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out / "results.json")) << message;
+  };
+  refused(beam_args(out, {"--speaker", speaker, "--alpha", "1.5"}), "--alpha: 1.500000: must be in [0, 1]");
+  refused(beam_args(out, {"--alpha", "0.3"}), "--alpha: needs --speaker");
+  auto no_beam = beam_args(out, {"--speaker", speaker});
+  no_beam.resize(no_beam.size() - 4);
+  no_beam.insert(no_beam.end(), {"--speaker", speaker});
+  refused(no_beam, "--speaker: needs --beam");
+  refused(beam_args(out, {"--speaker", small_follower_checkpoint().string()}),
+          small_follower_checkpoint().string());
+}
+
 }  // namespace
 }  // namespace avln::test
 #endif

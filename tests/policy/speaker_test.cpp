@@ -7,6 +7,7 @@
 #include <avln/graph/io.hpp>
 #include <avln/planners/navigator.hpp>
 #include <avln/policy/error.hpp>
+#include <avln/policy/speaker_route_scorer.hpp>
 #include <avln/policy/speaker_trainer.hpp>
 #include <cmath>
 
@@ -158,6 +159,29 @@ TEST(Speaker, SamplingDependsOnTheSeedAndTheKeyOnly) {
   const auto other = s.generate(routes, {.sample = true, .seed = 8, .max_length = 10}, keys);
   EXPECT_NE(one, other);
   EXPECT_THROW(s.generate(routes, {.sample = true}), Error);  // no keys
+}
+
+TEST(SpeakerRouteScorer, GivesTheMeanTokenLogProbabilityOfEachPath) {
+  const auto& w = test::policy_world();
+  Speaker s(small_speaker_config(w), 2);
+  const auto& episode = w.train.front();
+  const auto& scan = w.scans.scan(episode.scan);
+  std::vector<graph::VertexId> reference;
+  for (const auto& id : episode.path) reference.push_back(*scan.find(id));
+  const std::vector<std::vector<graph::VertexId>> paths{reference, {reference.front()}};
+  SpeakerRouteScorer scorer(s, w.scans, w.features());
+  const auto means = scorer.mean_token_log_probs(episode, paths);
+  ASSERT_EQ(means.size(), 2u);
+  const auto route = planners::observe_route(w.scans, w.features(), episode);
+  const auto tokens = s.encode(episode.instruction);
+  const auto terms = s.token_log_probs({&route, 1}, {&tokens, 1})[0];
+  double sum = 0;
+  for (double t : terms) sum += t;
+  EXPECT_NEAR(means[0], sum / static_cast<double>(terms.size()), 1e-6);
+  EXPECT_NE(means[0], means[1]);  // the route matters
+  auto empty = episode;
+  empty.instruction = "";
+  EXPECT_THROW(scorer.mean_token_log_probs(empty, paths), Error);
 }
 
 SpeakerTrainOptions train_options() { return {.batch = 4, .seed = 3, .learning_rate = 3e-3}; }
