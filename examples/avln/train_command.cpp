@@ -56,6 +56,8 @@ std::string identity(const TrainCliOptions& o, const policy::FollowerConfig& c,
 struct ActiveCliOptions {
   std::string follower, data;
   std::vector<std::string> train, val;
+  std::vector<std::string> augment;  // back-translated R2R files
+  double augment_ml_weight = 0.6;
   std::string out;
   std::string curriculum = "1,2,3,4";
   long long iters = 2000;  // per stage
@@ -202,7 +204,9 @@ void train_active(const ActiveCliOptions& o) {
   const auto vocabulary = policy::follower_vocabulary(config, o.follower);
   const auto encode =
       policy::vocabulary_encoder(vocabulary, static_cast<std::size_t>(config.max_instruction_length));
-  TrainingData d(data, o.train, o.val, o.variant);
+  TrainingData d(data, o.train, o.val, o.variant, o.augment);
+  if (!o.augment.empty() && d.augment_episodes.empty())
+    throw policy::Error(o.augment.front(), "--augment", "no episodes in the augmentation files");
   check_follower_observations(config, o.follower, data, d, o.object_min_count);
   const auto observations = policy::build_observations(config.observations, data / "BBox", d.scans);
   policy::ExplorerConfig explorer;
@@ -232,6 +236,11 @@ void train_active(const ActiveCliOptions& o) {
   id.raw(", ").key("val");
   json_list(id, o.val);
   id.raw(", ").key("variant").str(o.variant).raw(", ").key("follower").raw(config.to_json()).raw(", ");
+  if (!o.augment.empty()) {
+    id.key("augment");
+    json_list(id, o.augment);
+    id.raw(", ").key("augment_ml_weight").num(o.augment_ml_weight).raw(", ");
+  }
   id.key("explorer").raw(explorer.to_json()).raw(", ").key("options").raw(t.to_json()).raw("}");
   if (!o.quiet)
     std::printf(
@@ -240,16 +249,17 @@ void train_active(const ActiveCliOptions& o) {
         "curriculum %s, %lld iterations per stage, %d thread(s)\n",
         agent.parameter_count(), o.follower.c_str(), explorer.knowledge, config.feature_size,
         d.train_episodes.size(), o.curriculum.c_str(), o.iters, o.threads);
-  const auto summaries = policy::run_curriculum(agent, encode, d.scans, *observations.features,
-                                                d.train_episodes, t, lengths, d.validation, d.validator(),
-                                                {.dir = o.out,
-                                                 .iterations = o.iters,
-                                                 .validate_every = o.val_every,
-                                                 .resume = o.resume,
-                                                 .overwrite = o.overwrite,
-                                                 .identity = id.take(),
-                                                 .progress_style = graph::progress_style(stdout, o.quiet)},
-                                                std::cout);
+  const auto summaries =
+      policy::run_curriculum(agent, encode, d.scans, *observations.features, d.train_episodes, t, lengths,
+                             d.validation, d.validator(),
+                             {.dir = o.out,
+                              .iterations = o.iters,
+                              .validate_every = o.val_every,
+                              .resume = o.resume,
+                              .overwrite = o.overwrite,
+                              .identity = id.take(),
+                              .progress_style = graph::progress_style(stdout, o.quiet)},
+                             std::cout, {.episodes = d.augment_episodes, .ml_weight = o.augment_ml_weight});
   for (std::size_t i = 0; i < summaries.size() && !o.quiet; ++i)
     std::printf("done: stage S=%d, %lld iterations in %.1f s; best %s SR %.3f at iteration %lld\n",
                 lengths[i], summaries[i].iterations, summaries[i].seconds,
@@ -264,6 +274,10 @@ void add_active_command(CLI::App& train) {
   a->add_option("--follower", o->follower, "follower checkpoint (its best.pt)")->required();
   a->add_option("--data", o->data, "folder with connectivity/ and BBox/")->required();
   a->add_option("--train", o->train, "R2R-format training files")->required();
+  a->add_option("--augment", o->augment,
+                "back-translated R2R-format files (avln speak): their batches alternate with --train's");
+  a->add_option("--augment-ml-weight", o->augment_ml_weight,
+                "imitation weight of the augmented batches in mix feedback (EnvDrop 0.6)");
   a->add_option("--val", o->val,
                 "R2R-format validation files (the first picks each stage's best checkpoint)");
   a->add_option("--out", o->out, "run folder (one steps-<S> folder per stage)")->required();

@@ -286,18 +286,20 @@ struct ActiveTrainer::State {
   const planners::ObservationSource* observations;
   std::vector<graph::Episode> train;
   ActiveTrainOptions options;
+  Augmentation augment;
   std::unique_ptr<torch::optim::Adam> adam;
   detail::TrainingProgress progress;
   detail::ActiveRecorder recorder;
 
   State(ActiveAgent& a, const graph::ScanSet& sc, const planners::ObservationSource& o,
-        std::vector<graph::Episode> t, ActiveTrainOptions opt)
+        std::vector<graph::Episode> t, ActiveTrainOptions opt, Augmentation aug)
       : agent(&a),
         scans(&sc),
         observations(&o),
         train(std::move(t)),
         options(opt),
-        progress(opt.navigation.seed) {
+        augment(std::move(aug)),
+        progress(detail::augmented_progress(opt.navigation.seed, augment)) {
     auto parameters = detail::FollowerAccess::net(detail::ActiveAccess::follower(a))->parameters();
     for (const auto& p : detail::ActiveAccess::explorer(a)->parameters()) parameters.push_back(p);
     adam = std::make_unique<torch::optim::Adam>(parameters,
@@ -327,19 +329,23 @@ struct ActiveTrainer::State {
 
 ActiveTrainer::ActiveTrainer(ActiveAgent& agent, const graph::ScanSet& scans,
                              const planners::ObservationSource& observations,
-                             std::vector<graph::Episode> train, ActiveTrainOptions options) {
+                             std::vector<graph::Episode> train, ActiveTrainOptions options,
+                             Augmentation augment) {
   if (train.empty()) throw Error("", "training set", "has no episodes");
-  for (const auto& e : train)
-    if (!e.has_goal())
-      throw Error("training set", "instr_id " + e.instr_id, "training needs episodes with goals");
+  for (const auto* set : {&train, &augment.episodes})
+    for (const auto& e : *set)
+      if (!e.has_goal())
+        throw Error(set == &train ? "training set" : "augmentation set", "instr_id " + e.instr_id,
+                    "training needs episodes with goals");
   if (options.navigation.batch < 1) throw Error("", "batch", "must be positive");
   if (options.max_exploration_steps < 1) throw Error("", "max exploration steps", "must be at least 1");
   check_observations(scans, observations, train, "training set");
+  check_observations(scans, observations, augment.episodes, "augmentation set");
   if (observations.feature_size() != agent.follower_config().feature_size)
     throw Error("", "observations",
                 "feature size " + std::to_string(observations.feature_size()) + " differs from the agent's " +
                     std::to_string(agent.follower_config().feature_size));
-  state_ = std::make_unique<State>(agent, scans, observations, std::move(train), options);
+  state_ = std::make_unique<State>(agent, scans, observations, std::move(train), options, std::move(augment));
 }
 
 ActiveTrainer::~ActiveTrainer() = default;
@@ -354,7 +360,8 @@ IterationLosses ActiveTrainer::step() {
   auto& explorer = detail::ActiveAccess::explorer(*s.agent);
   const auto saved = s.progress;
   try {
-    const auto batch = s.progress.next_batch(s.train, nav_options.batch);
+    const auto [batch, ml_weight] = detail::next_iteration_batch(s.progress, s.train, s.augment,
+                                                                 nav_options.batch, nav_options.ml_weight);
     const detail::GeneratorStreamScope stream(s.progress.dropout_rng);
     IterationLosses out;
     torch::Tensor loss = torch::zeros({});
@@ -364,8 +371,8 @@ IterationLosses ActiveTrainer::step() {
           s.imitation(batch, ~detail::sampling_seed(nav_options.seed, s.progress.iteration));
       out.imitation = navigation.item<double>();
       out.exploration_imitation = exploration.item<double>();
-      loss = loss + (navigation + exploration) *
-                        (nav_options.feedback == Feedback::teacher ? 1.0 : nav_options.ml_weight);
+      loss =
+          loss + (navigation + exploration) * (nav_options.feedback == Feedback::teacher ? 1.0 : ml_weight);
     }
     if (nav_options.feedback != Feedback::teacher) {
       const detail::ActiveRecordingScope recording(*s.agent, s.recorder, true);
@@ -414,6 +421,7 @@ void ActiveTrainer::save_checkpoint(const std::filesystem::path& file) const {
   detail::write_active(w, *s.agent);
   detail::write_adam_state(w, *s.adam);
   w.string("trainer/options", s.options.to_json());
+  detail::write_augmentation(w, s.augment);
   s.progress.write(w);
   w.save(file);
 }
@@ -433,7 +441,8 @@ void ActiveTrainer::load_checkpoint(const std::filesystem::path& file) {
     throw Error(path, "training options",
                 "the checkpoint was trained with " + options.to_json() + ", not " + s.options.to_json());
   // Read everything before changing anything: a bad file leaves the trainer as it was.
-  auto progress = detail::TrainingProgress::read(r, s.train.size());
+  detail::check_augmentation(r, s.augment);
+  auto progress = detail::TrainingProgress::read(r, s.train.size(), s.augment.episodes.size());
   const auto install_optimizer = detail::read_adam_state(r, *s.adam);
   r.modules({{"follower", detail::FollowerAccess::net(detail::ActiveAccess::follower(*s.agent)).ptr()},
              {"explorer", detail::ActiveAccess::explorer(*s.agent).ptr()}});
@@ -468,7 +477,7 @@ std::vector<RunSummary> run_curriculum(
     ActiveAgent& agent, const InstructionEncoder& encode, const graph::ScanSet& scans,
     const planners::ObservationSource& observations, const std::vector<graph::Episode>& train,
     ActiveTrainOptions options, const std::vector<int>& lengths, const std::vector<ValidationSet>& validation,
-    const Validator& validator, const RunOptions& run, std::ostream& progress) {
+    const Validator& validator, const RunOptions& run, std::ostream& progress, const Augmentation& augment) {
   check_curriculum(lengths);
   std::vector<RunSummary> out;
   std::filesystem::path start;
@@ -485,7 +494,7 @@ std::vector<RunSummary> run_curriculum(
       progress << "curriculum stage S=" << length << " in " << stage.dir.string() << ", from "
                << (start.empty() ? std::string("the given agent") : start.string()) << "\n";
     options.max_exploration_steps = length;
-    ActiveTrainer trainer(agent, scans, observations, train, options);
+    ActiveTrainer trainer(agent, scans, observations, train, options, augment);
     out.push_back(run_training(trainer, validation, validator, stage, progress));
     start = stage.dir / (std::filesystem::exists(stage.dir / "best.pt") ? "best.pt" : "checkpoint.pt");
   }

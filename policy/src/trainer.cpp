@@ -92,19 +92,7 @@ struct FollowerTrainer::State {
         augment(std::move(a)),
         adam(std::make_unique<torch::optim::Adam>(detail::FollowerAccess::net(f)->parameters(),
                                                   torch::optim::AdamOptions(opt.learning_rate))),
-        progress(opt.seed) {
-    if (!augment.episodes.empty()) progress.augment.emplace(detail::augment_seed(opt.seed));
-  }
-
-  // Odd iterations of an augmented trainer take the augmentation set.
-  bool augmented_iteration() const { return progress.augment && progress.iteration % 2 == 1; }
-  // "trainer/augment": what the augmentation is, compared on resume.
-  std::string augment_json() const {
-    avln::detail::JsonWriter w;
-    w.raw("{").key("episodes").num(augment.episodes.size()).raw(",").key("ml_weight").num(augment.ml_weight);
-    w.raw("}");
-    return w.take();
-  }
+        progress(detail::augmented_progress(opt.seed, augment)) {}
 
   // One rollout; the follower's tensors land in `recorder` (attached by the caller's scope).
   std::vector<detail::StepTargets> rollout(std::span<const graph::Episode> batch, planners::Choice choice,
@@ -152,10 +140,8 @@ IterationLosses FollowerTrainer::step() {
   auto& net = detail::FollowerAccess::net(*s.follower);
   const auto saved = s.progress;
   try {
-    const bool augmented = s.augmented_iteration();
-    const auto batch = augmented ? s.progress.augment->next_batch(s.augment.episodes, s.options.batch)
-                                 : s.progress.next_batch(s.train, s.options.batch);
-    const double ml_weight = augmented ? s.augment.ml_weight : s.options.ml_weight;
+    const auto [batch, ml_weight] =
+        detail::next_iteration_batch(s.progress, s.train, s.augment, s.options.batch, s.options.ml_weight);
     const detail::GeneratorStreamScope stream(s.progress.dropout_rng);
     IterationLosses out;
     torch::Tensor loss = torch::zeros({});
@@ -209,7 +195,7 @@ void FollowerTrainer::save_checkpoint(const std::filesystem::path& file) const {
   detail::write_follower(w, *s.follower);
   detail::write_adam_state(w, *s.adam);
   w.string("trainer/options", s.options.to_json());
-  if (s.progress.augment) w.string("trainer/augment", s.augment_json());
+  detail::write_augmentation(w, s.augment);
   s.progress.write(w);
   w.save(file);
 }
@@ -223,10 +209,7 @@ void FollowerTrainer::load_checkpoint(const std::filesystem::path& file) {
   if (!(options == s.options))
     throw Error(path, "training options",
                 "the checkpoint was trained with " + options.to_json() + ", not " + s.options.to_json());
-  if (s.progress.augment && r.contains("trainer/augment") && r.string("trainer/augment") != s.augment_json())
-    throw Error(path, "trainer/augment",
-                "the checkpoint was trained with the augmentation " + r.string("trainer/augment") + ", not " +
-                    s.augment_json());
+  detail::check_augmentation(r, s.augment);
   // Read everything before changing anything: a bad file leaves the trainer as it was.
   auto progress = detail::TrainingProgress::read(r, s.train.size(), s.augment.episodes.size());
   const auto install_optimizer = detail::read_adam_state(r, *s.adam);
@@ -249,6 +232,43 @@ TrainingProgress::TrainingProgress(std::uint64_t seed)
     : data(seed), dropout_rng(seeded_generator_state(seed)) {}
 
 std::uint64_t augment_seed(std::uint64_t seed) { return seed ^ 0xA5A5A5A55A5A5A5Aull; }
+
+TrainingProgress augmented_progress(std::uint64_t seed, const Augmentation& augment) {
+  TrainingProgress p(seed);
+  if (!augment.episodes.empty()) p.augment.emplace(augment_seed(seed));
+  return p;
+}
+
+IterationBatch next_iteration_batch(TrainingProgress& p, const std::vector<graph::Episode>& train,
+                                    const Augmentation& augment, int size, double ml_weight) {
+  if (p.augment && p.iteration % 2 == 1)
+    return {p.augment->next_batch(augment.episodes, size), augment.ml_weight};
+  return {p.next_batch(train, size), ml_weight};
+}
+
+namespace {
+
+std::string augmentation_json(const Augmentation& a) {
+  avln::detail::JsonWriter w;
+  w.raw("{").key("episodes").num(a.episodes.size()).raw(",").key("ml_weight").num(a.ml_weight).raw("}");
+  return w.take();
+}
+
+}  // namespace
+
+void write_augmentation(CheckpointWriter& w, const Augmentation& augment) {
+  if (!augment.episodes.empty()) w.string("trainer/augment", augmentation_json(augment));
+}
+
+void check_augmentation(CheckpointReader& r, const Augmentation& augment) {
+  if (augment.episodes.empty() || !r.contains("trainer/augment"))
+    return;  // TrainingProgress::read checks presence
+  const auto stored = r.string("trainer/augment");
+  if (stored != augmentation_json(augment))
+    throw Error(
+        r.file(), "trainer/augment",
+        "the checkpoint was trained with the augmentation " + stored + ", not " + augmentation_json(augment));
+}
 
 std::vector<graph::Episode> DataOrder::next_batch(const std::vector<graph::Episode>& episodes, int size) {
   std::vector<graph::Episode> batch;

@@ -10,6 +10,7 @@
 
 #include <avln/graph/data/dataset.hpp>
 #include <avln/policy/follower.hpp>
+#include <avln/policy/trainer.hpp>
 #include <cstdint>
 #include <optional>
 #include <random>
@@ -60,6 +61,20 @@ struct TrainingProgress {
 
 // The seed of an augmentation set's data order.
 std::uint64_t augment_seed(std::uint64_t seed);
+
+// What a trainer with an augmentation set (Augmentation) shares with the others: the progress it starts
+// from, the batch of each iteration (odd iterations draw from the augmentation set, with its imitation
+// weight) and the checkpoint entry "trainer/augment" that a resume compares.
+TrainingProgress augmented_progress(std::uint64_t seed, const Augmentation& augment);
+struct IterationBatch {
+  std::vector<graph::Episode> episodes;
+  double ml_weight = 0;
+};
+IterationBatch next_iteration_batch(TrainingProgress& progress, const std::vector<graph::Episode>& train,
+                                    const Augmentation& augment, int size, double ml_weight);
+void write_augmentation(CheckpointWriter& writer, const Augmentation& augment);
+// Throws policy::Error naming the file when the checkpoint holds another augmentation.
+void check_augmentation(CheckpointReader& reader, const Augmentation& augment);
 
 // Throws policy::Error naming `file` unless the stored follower config equals `mine` (vocabulary,
 // sizes, observations).

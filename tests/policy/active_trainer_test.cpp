@@ -107,6 +107,31 @@ TEST(ActiveTrainer, ResumeGivesTheSameLossesAndParametersAsAnUninterruptedRun) {
   EXPECT_EQ(graph::read_text_file(dir / "a.pt"), graph::read_text_file(dir / "c.pt"));
 }
 
+TEST(ActiveTrainer, AugmentationAlternatesBatchesAndResumesBitExactly) {
+  const auto& w = test::policy_world();
+  const auto train = test::episodes(w.train, 8);
+  const Augmentation augment{test::episodes(w.train, 6, 9), 0.6};
+  const auto dir = test::temp_dir("active_trainer_augment");
+  auto plain = agent(w), a = agent(w);
+  ActiveTrainer p(plain, w.scans, w.features(), train, options(Feedback::mix));
+  ActiveTrainer t(a, w.scans, w.features(), train, options(Feedback::mix), augment);
+  // Iteration 0: the same ground-truth batch; iteration 1: the augmentation set's (weight 0.6).
+  EXPECT_EQ(p.step().total, t.step().total);
+  EXPECT_NE(p.step().total, t.step().total);
+  t.save_checkpoint(dir / "checkpoint.pt");
+  std::vector<double> uninterrupted;
+  for (int i = 0; i < 2; ++i) uninterrupted.push_back(t.step().total);
+  auto c = agent(w, 99);
+  ActiveTrainer r(c, w.scans, w.features(), train, options(Feedback::mix), augment);
+  r.load_checkpoint(dir / "checkpoint.pt");
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(r.step().total, uninterrupted[static_cast<std::size_t>(i)]);
+  a.save(dir / "a.pt");
+  c.save(dir / "c.pt");
+  EXPECT_EQ(graph::read_text_file(dir / "a.pt"), graph::read_text_file(dir / "c.pt"));
+  ActiveTrainer without(c, w.scans, w.features(), train, options(Feedback::mix));
+  EXPECT_THROW(without.load_checkpoint(dir / "checkpoint.pt"), Error);
+}
+
 TEST(ActiveTrainer, AnExceptionMidStepLeavesTheTrainerAsBefore) {
   const auto& w = test::policy_world();
   const auto train = test::episodes(w.train, 8);

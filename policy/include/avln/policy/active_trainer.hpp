@@ -87,13 +87,14 @@ class ActiveTrainer final : public NavigationTrainer {
  public:
   // The referenced objects must outlive the trainer. Throws policy::Error as FollowerTrainer's, and for
   // max_exploration_steps below 1.
+  // `augment`: back-translated episodes alternated with the training batches, as FollowerTrainer's.
   ActiveTrainer(ActiveAgent& agent, const graph::ScanSet& scans,
                 const planners::ObservationSource& observations, std::vector<graph::Episode> train,
-                ActiveTrainOptions options);
+                ActiveTrainOptions options, Augmentation augment = {});
   ActiveTrainer(ActiveAgent&, const graph::ScanSet&&, const planners::ObservationSource&,
-                std::vector<graph::Episode>, ActiveTrainOptions) = delete;
+                std::vector<graph::Episode>, ActiveTrainOptions, Augmentation = {}) = delete;
   ActiveTrainer(ActiveAgent&, const graph::ScanSet&, const planners::ObservationSource&&,
-                std::vector<graph::Episode>, ActiveTrainOptions) = delete;
+                std::vector<graph::Episode>, ActiveTrainOptions, Augmentation = {}) = delete;
   ~ActiveTrainer() override;
 
   // One iteration (see the top); on an exception nothing changes, as FollowerTrainer::step.
@@ -131,11 +132,14 @@ void check_curriculum(const std::vector<int>& lengths);
 // validation), as its progress line says. `agent` ends as the last stage's. Resuming resumes the
 // stages that have a run.json and starts the others. Throws as check_curriculum before touching any
 // folder, else as run_training.
-std::vector<RunSummary> run_curriculum(
-    ActiveAgent& agent, const InstructionEncoder& encode, const graph::ScanSet& scans,
-    const planners::ObservationSource& observations, const std::vector<graph::Episode>& train,
-    ActiveTrainOptions options, const std::vector<int>& lengths, const std::vector<ValidationSet>& validation,
-    const Validator& validator, const RunOptions& run, std::ostream& progress);
+std::vector<RunSummary> run_curriculum(ActiveAgent& agent, const InstructionEncoder& encode,
+                                       const graph::ScanSet& scans,
+                                       const planners::ObservationSource& observations,
+                                       const std::vector<graph::Episode>& train, ActiveTrainOptions options,
+                                       const std::vector<int>& lengths,
+                                       const std::vector<ValidationSet>& validation,
+                                       const Validator& validator, const RunOptions& run,
+                                       std::ostream& progress, const Augmentation& augment = {});
 
 // The agent's argmax trajectories with the learned gate (evaluation mode, restored afterwards).
 std::vector<graph::EpisodeResult> run_active(ActiveAgent& agent, const graph::ScanSet& scans,
