@@ -111,6 +111,23 @@ void CheckpointReader::archive(const std::string& key, torch::serialize::InputAr
   if (!archive_.try_read(key, value)) throw Error(file_, key, "missing from the checkpoint");
 }
 
+void CheckpointWriter::tokens(const std::string& key, const std::vector<std::string>& tokens) {
+  std::string text;
+  for (const auto& token : tokens) text += token + '\n';
+  string(key, text);
+}
+
+std::vector<std::string> CheckpointReader::tokens(const std::string& key) {
+  const std::string text = string(key);
+  std::vector<std::string> out;
+  for (std::size_t b = 0, e; b < text.size(); b = e + 1) {
+    e = text.find('\n', b);
+    if (e == std::string::npos) throw Error(file_, key, "not newline-terminated");
+    out.push_back(text.substr(b, e - b));
+  }
+  return out;
+}
+
 }  // namespace avln::policy::detail
 
 namespace avln::policy {

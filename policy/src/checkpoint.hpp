@@ -37,6 +37,8 @@ class CheckpointWriter {
   void integer(const std::string& key, std::int64_t value);
   void tensor(const std::string& key, const torch::Tensor& value);
   void archive(const std::string& key, torch::serialize::OutputArchive& value);
+  // A token list, one token per line.
+  void tokens(const std::string& key, const std::vector<std::string>& tokens);
   // Written atomically (temporary file + rename).
   void save(const std::filesystem::path& file);
 
@@ -58,6 +60,8 @@ class CheckpointReader {
   bool contains(const std::string& key);
   torch::Tensor tensor(const std::string& key);
   void archive(const std::string& key, torch::serialize::InputArchive& value);
+  // What CheckpointWriter::tokens wrote; throws policy::Error for text that is not newline-terminated.
+  std::vector<std::string> tokens(const std::string& key);
 
  private:
   std::string file_;

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "checkpoint.hpp"
+#include "config_json.hpp"
 #include "follower_internal.hpp"
 
 namespace avln::policy {
@@ -109,30 +110,20 @@ std::string FollowerConfig::to_json() const {
 
 FollowerConfig FollowerConfig::from_json(const std::string& json, std::vector<std::string> vocabulary,
                                          ObservationSpec observations, const std::string& source) {
-  simdjson::dom::parser parser;
-  const auto obj =
-      avln::detail::object<Error>(avln::detail::parse_json<Error>(parser, json, source), source, "config");
-  auto integer = [&](const char* key) {
-    return static_cast<int>(avln::detail::integer<Error>(
-        avln::detail::field<Error>(obj, key, source, "config"), source, std::string("config ") + key));
-  };
-  auto number = [&](const char* key) {
-    return avln::detail::number<Error>(avln::detail::field<Error>(obj, key, source, "config"), source,
-                                       std::string("config ") + key);
-  };
+  const detail::ConfigJson j(json, source);
   FollowerConfig c;
   c.vocabulary = std::move(vocabulary);
   c.observations = std::move(observations);
-  c.feature_size = integer("feature_size");
-  c.angle_size = integer("angle_size");
-  c.word_embedding = integer("word_embedding");
-  c.hidden = integer("hidden");
-  c.action_embedding = integer("action_embedding");
-  c.dropout = number("dropout");
-  c.feature_dropout = number("feature_dropout");
+  c.feature_size = j.integer("feature_size");
+  c.angle_size = j.integer("angle_size");
+  c.word_embedding = j.integer("word_embedding");
+  c.hidden = j.integer("hidden");
+  c.action_embedding = j.integer("action_embedding");
+  c.dropout = j.number("dropout");
+  c.feature_dropout = j.number("feature_dropout");
   if (avln::detail::has_field(obj, "environment_dropout"))
-    c.environment_dropout = number("environment_dropout");
-  c.max_instruction_length = integer("max_instruction_length");
+    c.environment_dropout = j.number("environment_dropout");
+  c.max_instruction_length = j.integer("max_instruction_length");
   return c;
 }
 
@@ -344,21 +335,12 @@ void copy_logits(const torch::Tensor& logits, std::span<const planners::StepObse
 void write_follower(CheckpointWriter& w, const Follower& follower) {
   const auto& impl = FollowerAccess::impl(follower);
   w.string("follower/config", impl.config.to_json());
-  std::string words;
-  for (const auto& word : impl.config.vocabulary) words += word + '\n';
-  w.string("follower/vocabulary", words);
+  w.tokens("follower/vocabulary", impl.config.vocabulary);
   w.modules({{"follower", impl.net.ptr()}});
 }
 
 FollowerConfig read_follower_config(CheckpointReader& r) {
-  const std::string words = r.string("follower/vocabulary");
-  std::vector<std::string> vocabulary;
-  for (std::size_t b = 0, e; b < words.size(); b = e + 1) {
-    e = words.find('\n', b);
-    if (e == std::string::npos) throw Error(r.file(), "follower/vocabulary", "not newline-terminated");
-    vocabulary.push_back(words.substr(b, e - b));
-  }
-  auto config = FollowerConfig::from_json(r.string("follower/config"), std::move(vocabulary),
+  auto config = FollowerConfig::from_json(r.string("follower/config"), r.tokens("follower/vocabulary"),
                                           r.observations(), r.file());
   check_config(config, r.file());
   return config;

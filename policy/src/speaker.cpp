@@ -8,6 +8,7 @@
 #include <random>
 
 #include "checkpoint.hpp"
+#include "config_json.hpp"
 #include "speaker_internal.hpp"
 
 namespace avln::policy {
@@ -60,27 +61,17 @@ std::string SpeakerConfig::to_json() const {
 
 SpeakerConfig SpeakerConfig::from_json(const std::string& json, std::vector<std::string> vocabulary,
                                        ObservationSpec observations, const std::string& source) {
-  simdjson::dom::parser parser;
-  const auto obj =
-      avln::detail::object<Error>(avln::detail::parse_json<Error>(parser, json, source), source, "config");
-  auto integer = [&](const char* key) {
-    return static_cast<int>(avln::detail::integer<Error>(
-        avln::detail::field<Error>(obj, key, source, "config"), source, std::string("config ") + key));
-  };
-  auto number = [&](const char* key) {
-    return avln::detail::number<Error>(avln::detail::field<Error>(obj, key, source, "config"), source,
-                                       std::string("config ") + key);
-  };
+  const detail::ConfigJson j(json, source);
   SpeakerConfig c;
   c.vocabulary = std::move(vocabulary);
   c.observations = std::move(observations);
-  c.feature_size = integer("feature_size");
-  c.angle_size = integer("angle_size");
-  c.word_embedding = integer("word_embedding");
-  c.hidden = integer("hidden");
-  c.dropout = number("dropout");
-  c.feature_dropout = number("feature_dropout");
-  c.max_instruction_length = integer("max_instruction_length");
+  c.feature_size = j.integer("feature_size");
+  c.angle_size = j.integer("angle_size");
+  c.word_embedding = j.integer("word_embedding");
+  c.hidden = j.integer("hidden");
+  c.dropout = j.number("dropout");
+  c.feature_dropout = j.number("feature_dropout");
+  c.max_instruction_length = j.integer("max_instruction_length");
   return c;
 }
 
@@ -204,22 +195,13 @@ SpeakerNet& speaker_net(Speaker& speaker) { return SpeakerAccess::impl(speaker).
 void write_speaker(CheckpointWriter& w, const Speaker& speaker) {
   const auto& impl = SpeakerAccess::impl(speaker);
   w.string("speaker/config", impl.config.to_json());
-  std::string words;
-  for (const auto& word : impl.config.vocabulary) words += word + '\n';
-  w.string("speaker/vocabulary", words);
+  w.tokens("speaker/vocabulary", impl.config.vocabulary);
   w.modules({{"speaker", impl.net.ptr()}});
 }
 
 SpeakerConfig read_speaker_config(CheckpointReader& r) {
-  const std::string words = r.string("speaker/vocabulary");
-  std::vector<std::string> vocabulary;
-  for (std::size_t b = 0, e; b < words.size(); b = e + 1) {
-    e = words.find('\n', b);
-    if (e == std::string::npos) throw Error(r.file(), "speaker/vocabulary", "not newline-terminated");
-    vocabulary.push_back(words.substr(b, e - b));
-  }
   auto config =
-      SpeakerConfig::from_json(r.string("speaker/config"), std::move(vocabulary), r.observations(), r.file());
+      SpeakerConfig::from_json(r.string("speaker/config"), r.tokens("speaker/vocabulary"), r.observations(), r.file());
   check_config(config, r.file());
   return config;
 }
