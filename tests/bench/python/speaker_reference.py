@@ -16,6 +16,7 @@ EnvDrop's speaker reads its environment's features; the C++ side also sweeps eac
 candidates (its BM_SpeakerObserveRoutes measures that part alone).
 
 Usage: OMP_NUM_THREADS=1 /usr/bin/python3 tests/bench/python/speaker_reference.py [--seconds 5]
+       [--only train,network,generate]
 """
 import argparse
 import math
@@ -138,6 +139,7 @@ def main():
     ap.add_argument("--vocab", type=int, default=919)
     ap.add_argument("--words", type=int, default=30, help="words per greedy instruction at most")
     ap.add_argument("--seconds", type=float, default=5.0)
+    ap.add_argument("--only", default="train,network,generate", help="which of the three rates to measure")
     args = ap.parse_args()
     torch.set_num_threads(1)
     torch.manual_seed(1)
@@ -208,11 +210,15 @@ def main():
     mean_steps = float((np.array([5, 6, 7]) * weights).sum() / weights.sum())
     print(f"pytorch {torch.__version__}, 1 thread, batch {batch}, hidden {hidden}, word embedding {emb}, "
           f"features {visual + angle}, vocabulary {args.vocab}, {mean_steps:.2f} steps/route, {parameters} parameters")
-    print(f"train:         {rate(lambda: train_on(routes.batch(batch))):.2f} it/s")
-    print(f"train network: {rate(train_network):.2f} it/s (batches gathered beforehand)")
-    generated = rate(generate)
-    print(f"generate:      {generate_batch * generated:.1f} instructions/s (batch {generate_batch}, "
-          f"{spoken[0] / spoken[1]:.1f} words/instruction)")
+    only = args.only.split(",")
+    if "train" in only:
+        print(f"train:         {rate(lambda: train_on(routes.batch(batch))):.2f} it/s")
+    if "network" in only:
+        print(f"train network: {rate(train_network):.2f} it/s (batches gathered beforehand)")
+    if "generate" in only:
+        generated = rate(generate)
+        print(f"generate:      {generate_batch * generated:.1f} instructions/s (batch {generate_batch}, "
+              f"{spoken[0] / spoken[1]:.1f} words/instruction)")
 
 
 if __name__ == "__main__":
