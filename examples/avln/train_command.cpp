@@ -123,6 +123,32 @@ void check_follower_observations(const policy::FollowerConfig& config, const std
             " with --object-min-count " + std::to_string(object_min_count) + " (other observations)");
 }
 
+// The share of an augmentation file's words that the follower's vocabulary may lack: a speaker writes
+// words of its own vocabulary, so more than this means a speaker trained on other data.
+constexpr double kMaxUnknownAugmentWords = 0.02;
+
+// Throws policy::Error naming the file unless nearly every word of each augmentation file is in
+// `vocabulary`.
+void check_augmentation_words(const graph::Vocabulary& vocabulary, const TrainingData& d,
+                              const std::vector<std::string>& files) {
+  for (std::size_t f = 0; f < d.augment_sets.size(); ++f) {
+    std::size_t words = 0, unknown = 0;
+    std::string example;
+    for (const auto& e : d.augment_sets[f].episodes())
+      for (const auto& token : graph::split_sentence(e.instruction)) {
+        ++words;
+        if (vocabulary.id(token) != graph::Vocabulary::kUnk) continue;
+        ++unknown;
+        if (example.empty()) example = token;
+      }
+    if (words > 0 && static_cast<double>(unknown) > kMaxUnknownAugmentWords * static_cast<double>(words))
+      throw policy::Error(files[f], "--augment",
+                          std::to_string(unknown) + " of its " + std::to_string(words) +
+                              " words are not in the follower's vocabulary (e.g. '" + example +
+                              "'): a speaker of another vocabulary?");
+  }
+}
+
 }  // namespace
 
 void train_follower(const TrainCliOptions& o) {
@@ -161,6 +187,7 @@ void train_follower(const TrainCliOptions& o) {
   t.learning_rate = o.lr;
   t.max_steps = o.max_steps;
 
+  check_augmentation_words(*vocabulary, d, o.augment);
   const auto encode = policy::vocabulary_encoder(vocabulary, config.max_instruction_length);
   policy::Follower follower =
       o.init.empty() ? policy::Follower(config, encode, o.seed) : policy::Follower::load(o.init, encode);
@@ -208,6 +235,7 @@ void train_active(const ActiveCliOptions& o) {
   if (!o.augment.empty() && d.augment_episodes.empty())
     throw policy::Error(o.augment.front(), "--augment", "no episodes in the augmentation files");
   check_follower_observations(config, o.follower, data, d, o.object_min_count);
+  check_augmentation_words(*vocabulary, d, o.augment);
   const auto observations = policy::build_observations(config.observations, data / "BBox", d.scans);
   policy::ExplorerConfig explorer;
   explorer.kind = parse_enum<policy::ExplorerKind>(o.explorer).value();  // checked by the option

@@ -121,8 +121,7 @@ FollowerConfig FollowerConfig::from_json(const std::string& json, std::vector<st
   c.action_embedding = j.integer("action_embedding");
   c.dropout = j.number("dropout");
   c.feature_dropout = j.number("feature_dropout");
-  if (avln::detail::has_field(obj, "environment_dropout"))
-    c.environment_dropout = j.number("environment_dropout");
+  if (j.has("environment_dropout")) c.environment_dropout = j.number("environment_dropout");
   c.max_instruction_length = j.integer("max_instruction_length");
   return c;
 }

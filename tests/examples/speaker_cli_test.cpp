@@ -119,6 +119,17 @@ TEST(SpeakerCli, SpeaksRoutesThatLoadAndTrainAFollower) {
   EXPECT_NE(t.out.find("(+ " + std::to_string(original.paths().size()) + " augmented)"), std::string::npos)
       << t.out;
   EXPECT_NE(graph::read_text_file(out / "augmented" / "run.json").find("\"augment\""), std::string::npos);
+  // Instructions in words the follower does not know (a speaker of another vocabulary) are refused.
+  auto foreign = spoken.paths();
+  for (auto& p : foreign) p.instructions = {"zorp blick quux the door"};
+  graph::write_text_file_atomic(out / "foreign.json", graph::r2r_json(foreign));
+  auto mismatch = small_follower_args(out / "foreign", "1");
+  mismatch.insert(mismatch.end(), {"--augment", (out / "foreign.json").string()});
+  const auto m = run_cli(mismatch);
+  EXPECT_EQ(m.exit_code, 1);
+  EXPECT_NE(m.err.find("foreign.json: --augment: "), std::string::npos) << m.err;
+  EXPECT_NE(m.err.find("not in the follower's vocabulary (e.g. 'zorp')"), std::string::npos) << m.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "foreign" / "checkpoint.pt"));
   // Resuming without the augmentation is refused.
   auto resume = with(small_follower_args(out / "augmented", "1"), "--iters", "4");
   resume.push_back("--resume");
@@ -150,7 +161,14 @@ TEST(SpeakerCli, RefusesBadRoutesAndCheckpointsOfTheOtherKind) {
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_NE(again.err.find("exists (use --overwrite"), std::string::npos) << again.err;
   EXPECT_EQ(graph::read_text_file(out / "spoken.json"), before);
-  // An unknown viewpoint names the file and the record.
+  // An unknown scan, and an unknown viewpoint, name the file and the record.
+  records = original.paths();
+  records.front().scan = "noSuchScan";
+  graph::write_text_file_atomic(out / "scan.json", graph::r2r_json(records));
+  const auto sc = run_cli(speak_args(out / "scan.json", out / "s.json"));
+  EXPECT_EQ(sc.exit_code, 1);
+  EXPECT_NE(sc.err.find("noSuchScan"), std::string::npos) << sc.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "s.json"));
   records = original.paths();
   records.front().path.back() = "no-such-viewpoint";
   graph::write_text_file_atomic(out / "unknown.json", graph::r2r_json(records));
