@@ -55,6 +55,7 @@ std::string identity(const TrainCliOptions& o, const policy::FollowerConfig& c,
 
 struct ActiveCliOptions {
   std::string follower, data;
+  std::string init;  // an active agent's checkpoint to start from (fine-tuning, pre-exploration)
   std::vector<std::string> train, val;
   std::vector<std::string> augment;  // back-translated R2R files
   double augment_ml_weight = 0.6;
@@ -240,7 +241,15 @@ void train_active(const ActiveCliOptions& o) {
   policy::ExplorerConfig explorer;
   explorer.kind = parse_enum<policy::ExplorerKind>(o.explorer).value();  // checked by the option
   explorer.knowledge = o.knowledge > 0 ? o.knowledge : config.hidden;
-  auto agent = policy::ActiveAgent::from_follower(o.follower, encode, explorer, o.seed);
+  auto agent = o.init.empty() ? policy::ActiveAgent::from_follower(o.follower, encode, explorer, o.seed)
+                              : policy::ActiveAgent::load(o.init, encode);
+  if (!o.init.empty()) {
+    if (agent.follower_config().to_json() != config.to_json() ||
+        agent.follower_config().vocabulary != config.vocabulary ||
+        !(agent.follower_config().observations == config.observations))
+      throw policy::Error(o.init, "--init", "its follower is not the one of --follower " + o.follower);
+    explorer = agent.explorer_config();
+  }
 
   policy::ActiveTrainOptions t;
   t.navigation.batch = o.batch;
@@ -259,6 +268,7 @@ void train_active(const ActiveCliOptions& o) {
 
   detail::JsonWriter id;
   id.raw("{").key("follower_checkpoint").str(o.follower).raw(", ").key("data").str(o.data).raw(", ");
+  if (!o.init.empty()) id.key("init").str(o.init).raw(", ");
   id.key("train");
   json_list(id, o.train);
   id.raw(", ").key("val");
@@ -300,6 +310,9 @@ void add_active_command(CLI::App& train) {
   auto* a = train.add_subcommand("active",
                                  "the active agent from a trained follower, over an exploration curriculum");
   a->add_option("--follower", o->follower, "follower checkpoint (its best.pt)")->required();
+  a->add_option("--init", o->init,
+                "start from this active agent's checkpoint (trained from --follower), e.g. to fine-tune it "
+                "on pre-exploration routes");
   a->add_option("--data", o->data, "folder with connectivity/ and BBox/")->required();
   a->add_option("--train", o->train, "R2R-format training files")->required();
   a->add_option("--augment", o->augment,

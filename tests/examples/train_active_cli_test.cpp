@@ -73,6 +73,30 @@ TEST(TrainActiveCli, RunsACurriculumStageAfterStageFromTheBestCheckpoint) {
       << resumed.out;
 }
 
+TEST(TrainActiveCli, FineTunesAnActiveAgentFromItsCheckpoint) {
+  const auto dir = temp_dir("train_active_cli_init");
+  ASSERT_EQ(run_cli(active_args(dir / "first", "1")).exit_code, 0);
+  const auto agent = (dir / "first" / "steps-1" / "best.pt").string();
+  auto tune = active_args(dir / "tuned", "2");
+  tune.insert(tune.end(), {"--init", agent});
+  const auto r = run_cli(tune);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("from the given agent"), std::string::npos) << r.out;
+  EXPECT_NE(graph::read_text_file(dir / "tuned" / "steps-2" / "run.json").find("\"init\": "),
+            std::string::npos);
+  // An active agent whose follower is of another size than --follower's is refused, naming the checkpoint.
+  const auto other = dir / "other";
+  auto smaller = small_follower_args(other, "2");
+  *(std::find(smaller.begin(), smaller.end(), "--hidden") + 1) = "8";
+  ASSERT_EQ(run_cli(smaller).exit_code, 0);
+  auto mismatch = active_args(dir / "mismatch", "2", other / "checkpoint.pt");
+  mismatch.insert(mismatch.end(), {"--init", agent});
+  const auto m = run_cli(mismatch);
+  EXPECT_EQ(m.exit_code, 1);
+  EXPECT_NE(m.err.find(agent + ": --init: its follower is not the one of --follower"), std::string::npos)
+      << m.err;
+}
+
 TEST(TrainActiveCli, ACurriculumThatDoesNotIncreaseIsOneLineErrorAndTouchesNothing) {
   const auto out = temp_dir("train_active_cli_bad") / "run";
   for (const auto& [curriculum, message] : std::vector<std::pair<std::string, std::string>>{
