@@ -202,10 +202,14 @@ void train_follower(const TrainCliOptions& o) {
     std::printf(
         "follower: %zu parameters, vocabulary %zu, features %d (%zu object words as %s + %d angle + %d "
         "graph), "
-        "%zu training episodes (+ %zu augmented), %d thread(s)\n",
+        "%zu training episodes%s, %d thread(s)\n",
         follower.parameter_count(), vocabulary->size(), config.feature_size, observations.objects->dim(),
         std::string(enum_name(config.observations.view_encoding)).c_str(), config.angle_size,
-        config.observations.graph_size(), train_count, d.augment_episodes.size(), o.threads);
+        config.observations.graph_size(), train_count,
+        d.augment_episodes.empty()
+            ? ""
+            : (" (+ " + std::to_string(d.augment_episodes.size()) + " augmented)").c_str(),
+        o.threads);
   const auto summary = policy::run_training(trainer, d.validation, d.validator(),
                                             {.dir = o.out,
                                              .iterations = o.iters,
