@@ -1,0 +1,110 @@
+// Training killed with kill -9 at seeded random moments and resumed each time ends with the same
+// checkpoint, byte for byte, as an uninterrupted run: the follower's and the speaker's run folders
+// (checkpoints written atomically, the log truncated to the checkpoint on resume).
+#include <gtest/gtest.h>
+
+#include <avln/graph/io.hpp>
+#include <chrono>
+#include <filesystem>
+#include <random>
+
+#include "cli_runner.hpp"
+#include "small_follower.hpp"
+#include "small_world.hpp"
+#include "test_data.hpp"
+
+#ifdef AVLN_TEST_POLICY_COMMANDS
+namespace avln::test {
+namespace {
+
+std::vector<std::string> speaker_args(const std::filesystem::path& out) {
+  const auto w = small_world();
+  return {"train",
+          "speaker",
+          "--data",
+          w.string(),
+          "--train",
+          (w / "R2R" / "R2R_train.json").string(),
+          "--val",
+          (w / "R2R" / "R2R_val_seen.json").string(),
+          "--out",
+          out.string(),
+          "--iters",
+          "40",
+          "--val-every",
+          "4",
+          "--batch",
+          "4",
+          "--hidden",
+          "16",
+          "--embedding",
+          "8",
+          "--min-count",
+          "1",
+          "--object-min-count",
+          "1",
+          "--quiet"};
+}
+
+std::vector<std::string> follower_args(const std::filesystem::path& out) {
+  std::vector<std::string> args;
+  std::string previous;
+  for (const auto& a : small_follower_args(out, "1")) {  // 40 iterations, a checkpoint every 4
+    args.push_back(previous == "--iters"       ? std::string("40")
+                   : previous == "--val-every" ? std::string("4")
+                                               : a);
+    previous = a;
+  }
+  args.push_back("--quiet");
+  return args;
+}
+
+// Runs `args` (an avln-learn command line) killed with SIGKILL after `seconds`; its exit code (137 when
+// the kill landed first).
+int run_killed(const std::vector<std::string>& args, double seconds) {
+  std::string script = "exec_line() { \"$@\" & p=$!; sleep ";
+  script += std::to_string(seconds);
+  script += "; kill -9 $p 2>/dev/null; wait $p; }; exec_line \"$@\"";
+  std::vector<std::string> command{"bash", "-c", script, "bash", cli_program("avln-learn").string()};
+  command.insert(command.end(), args.begin(), args.end());
+  return run_process(command).exit_code;
+}
+
+void expect_kills_leave_no_trace(const std::string& name,
+                                 std::vector<std::string> (*make)(const std::filesystem::path&)) {
+  const auto dir = temp_dir("kill_resume_" + name);
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(run_cli(make(dir / "whole")).exit_code, 0);
+  const double whole = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> when(0.3 * whole, 0.9 * whole);
+  int killed = 0;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    auto args = make(dir / "killed");
+    if (std::filesystem::exists(dir / "killed" / "checkpoint.pt"))
+      args.push_back("--resume");
+    else if (std::filesystem::exists(dir / "killed"))
+      args.push_back("--overwrite");
+    const int code = run_killed(args, when(rng));
+    if (code == 0) break;
+    EXPECT_EQ(code, 137) << name << " attempt " << attempt;
+    ++killed;
+  }
+  auto finish = make(dir / "killed");
+  finish.push_back(std::filesystem::exists(dir / "killed" / "checkpoint.pt") ? "--resume" : "--overwrite");
+  ASSERT_EQ(run_cli(finish).exit_code, 0) << name;
+  EXPECT_GT(killed, 0) << name << ": no kill landed before the run ended";
+  // The log's lines hold timings (it_per_s, elapsed_s); the model, optimizer and best files are compared.
+  for (const char* file : {"checkpoint.pt", "best.pt", "best.json"})
+    EXPECT_EQ(graph::read_text_file(dir / "whole" / file), graph::read_text_file(dir / "killed" / file))
+        << name << " " << file;
+}
+
+TEST(KillResumeCli, TheSpeakerEndsAsIfNeverKilled) { expect_kills_leave_no_trace("speaker", speaker_args); }
+TEST(KillResumeCli, TheFollowerEndsAsIfNeverKilled) {
+  expect_kills_leave_no_trace("follower", follower_args);
+}
+
+}  // namespace
+}  // namespace avln::test
+#endif
