@@ -77,7 +77,7 @@ void expect_kills_leave_no_trace(const std::string& name,
   ASSERT_EQ(run_cli(make(dir / "whole")).exit_code, 0);
   const double whole = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> when(0.3 * whole, 0.9 * whole);
+  std::uniform_real_distribution<double> when(0.1 * whole, 0.7 * whole);
   int killed = 0;
   for (int attempt = 0; attempt < 8; ++attempt) {
     auto args = make(dir / "killed");
