@@ -73,20 +73,27 @@ int run_killed(const std::vector<std::string>& args, double seconds) {
 void expect_kills_leave_no_trace(const std::string& name,
                                  std::vector<std::string> (*make)(const std::filesystem::path&)) {
   const auto dir = temp_dir("kill_resume_" + name);
+  const auto whole_args = make(dir / "whole");
   const auto start = std::chrono::steady_clock::now();
-  ASSERT_EQ(run_cli(make(dir / "whole")).exit_code, 0);
+  ASSERT_EQ(run_cli(whole_args).exit_code, 0);
   const double whole = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> when(0.1 * whole, 0.7 * whole);
+  double scale = 1;  // halved whenever a run ends before its kill (a loaded machine runs unevenly)
   int killed = 0;
-  for (int attempt = 0; attempt < 8; ++attempt) {
+  for (int attempt = 0; attempt < 12; ++attempt) {
     auto args = make(dir / "killed");
     if (std::filesystem::exists(dir / "killed" / "checkpoint.pt"))
       args.push_back("--resume");
     else if (std::filesystem::exists(dir / "killed"))
       args.push_back("--overwrite");
-    const int code = run_killed(args, when(rng));
-    if (code == 0) break;
+    const int code = run_killed(args, scale * when(rng));
+    if (code == 0) {
+      if (killed > 0) break;
+      std::filesystem::remove_all(dir / "killed");  // no kill landed yet: start over, killing sooner
+      scale /= 2;
+      continue;
+    }
     EXPECT_EQ(code, 137) << name << " attempt " << attempt;
     ++killed;
   }
