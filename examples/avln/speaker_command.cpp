@@ -155,16 +155,15 @@ struct SpeakCliOptions {
 
 // Throws policy::Error naming the routes file and the path_id for a path that is not a shortest path.
 void check_shortest(const graph::ScanSet& scans, const graph::PathRecord& r, const std::string& file) {
-  const auto& scan = scans.scan(r.scan);
-  const auto& paths = scans.paths(r.scan);
-  double length = 0;
-  std::vector<graph::VertexId> path;
-  for (const auto& id : r.path) path.push_back(*scan.find(id));
-  for (std::size_t i = 1; i < path.size(); ++i) length += scan.edge_length(path[i - 1], path[i]);
-  const double shortest = paths.distance(path.front(), path.back());
-  if (path.size() < 2)
+  if (r.path.size() < 2)
     throw policy::Error(file, "path_id " + std::to_string(r.path_id),
                         "the route has no goal (a single viewpoint)");
+  const auto& scan = scans.scan(r.scan);
+  std::vector<graph::VertexId> path;
+  for (const auto& id : r.path) path.push_back(*scan.find(id));  // known: the routes were validated
+  double length = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += scan.edge_length(path[i - 1], path[i]);
+  const double shortest = scans.paths(r.scan).distance(path.front(), path.back());
   if (length > shortest + 1e-6 * std::max(1.0, shortest))
     throw policy::Error(file, "path_id " + std::to_string(r.path_id),
                         "not a shortest path (" + std::to_string(length) + " m, the shortest is " +

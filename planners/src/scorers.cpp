@@ -12,17 +12,17 @@ void check_slots(std::span<const StepObservation> observations, std::size_t slot
                   "beyond the " + std::to_string(slots) + " slots of the batch");
 }
 
-// FNV-1a 64 of the text, mixed with the seed (splitmix64 finaliser).
-std::uint64_t episode_seed(std::uint64_t seed, const std::string& instr_id) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const char c : instr_id) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+}  // namespace
+
+std::uint64_t keyed_seed(std::uint64_t seed, std::string_view key) {
+  std::uint64_t h =
+      0xcbf29ce484222325ull;  // FNV-1a 64 of the key, mixed with the seed (splitmix64 finaliser)
+  for (const char c : key) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
   std::uint64_t z = h + seed * 0x9E3779B97F4A7C15ull;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
   return z ^ (z >> 31);
 }
-
-}  // namespace
 
 void Scorer::check_parents(std::span<const std::size_t> parents, std::size_t slots) {
   for (const auto p : parents)
@@ -67,7 +67,7 @@ void UniformScorer::reorder(std::span<const std::size_t> parents) {
 
 void RandomScorer::begin(std::span<const graph::Episode> episodes) {
   rngs_.clear();
-  for (const auto& episode : episodes) rngs_.emplace_back(episode_seed(seed_, episode.instr_id));
+  for (const auto& episode : episodes) rngs_.emplace_back(keyed_seed(seed_, episode.instr_id));
 }
 
 void RandomScorer::score(std::span<const StepObservation> observations, std::vector<Logits>& logits) {

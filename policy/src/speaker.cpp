@@ -1,6 +1,7 @@
 // The speaker: its network, teacher-forced scoring, generation and its checkpoint.
 #include <algorithm>
 #include <avln/detail/json.hpp>
+#include <avln/planners/navigator.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/speaker.hpp>
 #include <cstring>
@@ -37,15 +38,6 @@ void check_config(const SpeakerConfig& c, const std::string& source = "") {
 std::shared_ptr<const graph::Vocabulary> vocabulary_of(const SpeakerConfig& c, const std::string& source) {
   std::vector<std::string> tokens(c.vocabulary.begin(), c.vocabulary.end() - 1);  // without <BOS>
   return std::make_shared<const graph::Vocabulary>(graph::Vocabulary::from_tokens(std::move(tokens), source));
-}
-
-// A stream per (seed, key), independent of the batch a route is generated in.
-std::mt19937_64 route_stream(std::uint64_t seed, const std::string& key) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the key
-  for (const unsigned char ch : key) h = (h ^ ch) * 1099511628211ull;
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                    static_cast<std::uint32_t>(h), static_cast<std::uint32_t>(h >> 32)};
-  return std::mt19937_64(seq);
 }
 
 }  // namespace
@@ -200,8 +192,8 @@ void write_speaker(CheckpointWriter& w, const Speaker& speaker) {
 }
 
 SpeakerConfig read_speaker_config(CheckpointReader& r) {
-  auto config =
-      SpeakerConfig::from_json(r.string("speaker/config"), r.tokens("speaker/vocabulary"), r.observations(), r.file());
+  auto config = SpeakerConfig::from_json(r.string("speaker/config"), r.tokens("speaker/vocabulary"),
+                                         r.observations(), r.file());
   check_config(config, r.file());
   return config;
 }
@@ -295,7 +287,7 @@ std::vector<std::vector<std::int64_t>> Speaker::generate(std::span<const planner
   auto previous = torch::full({b, 1}, m.vocabulary->bos(), torch::kLong);
   std::vector<std::mt19937_64> streams;
   if (options.sample)
-    for (const auto& key : keys) streams.push_back(route_stream(options.seed, key));
+    for (const auto& key : keys) streams.emplace_back(planners::keyed_seed(options.seed, key));
   std::vector<std::vector<std::int64_t>> out(routes.size());
   std::vector<bool> ended(routes.size(), false);
   for (int step = 0; step < max_length; ++step) {
@@ -304,17 +296,11 @@ std::vector<std::vector<std::int64_t>> Speaker::generate(std::span<const planner
       logits.select(1, banned).fill_(-std::numeric_limits<float>::infinity());
     std::vector<std::int64_t> chosen(routes.size(), graph::Vocabulary::kEos);
     if (options.sample) {
-      const auto probs = torch::softmax(logits, 1).to(torch::kDouble).contiguous();
-      for (std::int64_t i = 0; i < b; ++i) {
-        const double* p = probs[i].data_ptr<double>();
-        double u = static_cast<double>(streams[static_cast<std::size_t>(i)]() >> 11) * 0x1.0p-53, acc = 0;
-        std::int64_t k = 0;
-        for (; k + 1 < probs.size(1); ++k) {
-          acc += p[k];
-          if (u < acc && p[k] > 0) break;
-        }
-        chosen[static_cast<std::size_t>(i)] = k;
-      }
+      const auto rows = logits.contiguous();
+      for (std::int64_t i = 0; i < b; ++i)
+        chosen[static_cast<std::size_t>(i)] = planners::sample_action(
+            Eigen::Map<const planners::Logits>(rows[i].data_ptr<float>(), rows.size(1)),
+            streams[static_cast<std::size_t>(i)]);
     } else {
       const auto best = logits.argmax(1).contiguous();
       for (std::int64_t i = 0; i < b; ++i) chosen[static_cast<std::size_t>(i)] = best[i].item<std::int64_t>();

@@ -10,6 +10,7 @@
 
 #include "cli_runner.hpp"
 #include "small_follower.hpp"
+#include "small_speaker.hpp"
 #include "small_world.hpp"
 #include "test_data.hpp"
 
@@ -17,44 +18,15 @@
 namespace avln::test {
 namespace {
 
+// 40 iterations with a checkpoint every 4: room for kills between checkpoints.
 std::vector<std::string> speaker_args(const std::filesystem::path& out) {
-  const auto w = small_world();
-  return {"train",
-          "speaker",
-          "--data",
-          w.string(),
-          "--train",
-          (w / "R2R" / "R2R_train.json").string(),
-          "--val",
-          (w / "R2R" / "R2R_val_seen.json").string(),
-          "--out",
-          out.string(),
-          "--iters",
-          "40",
-          "--val-every",
-          "4",
-          "--batch",
-          "4",
-          "--hidden",
-          "16",
-          "--embedding",
-          "8",
-          "--min-count",
-          "1",
-          "--object-min-count",
-          "1",
-          "--quiet"};
+  auto args = small_speaker_args(out, "40", "4");
+  args.push_back("--quiet");
+  return args;
 }
 
 std::vector<std::string> follower_args(const std::filesystem::path& out) {
-  std::vector<std::string> args;
-  std::string previous;
-  for (const auto& a : small_follower_args(out, "1")) {  // 40 iterations, a checkpoint every 4
-    args.push_back(previous == "--iters"       ? std::string("40")
-                   : previous == "--val-every" ? std::string("4")
-                                               : a);
-    previous = a;
-  }
+  auto args = with_option(with_option(small_follower_args(out, "1"), "--iters", "40"), "--val-every", "4");
   args.push_back("--quiet");
   return args;
 }

@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "cli_runner.hpp"
 #include "small_world.hpp"
@@ -45,6 +48,15 @@ inline std::vector<std::string> small_follower_args(const std::filesystem::path&
           seed,
           "--feedback",
           "teacher"};
+}
+
+// `args` with the value after `option` replaced (a failure when the option is absent).
+inline std::vector<std::string> with_option(std::vector<std::string> args, const std::string& option,
+                                            const std::string& value) {
+  const auto it = std::find(args.begin(), args.end(), option);
+  EXPECT_NE(it, args.end()) << option;
+  if (it != args.end() && it + 1 != args.end()) *(it + 1) = value;
+  return args;
 }
 
 inline const std::filesystem::path& small_follower_checkpoint() {

@@ -11,6 +11,7 @@
 
 #include "cli_runner.hpp"
 #include "small_follower.hpp"
+#include "small_speaker.hpp"
 #include "small_world.hpp"
 #include "test_data.hpp"
 
@@ -20,46 +21,13 @@ namespace {
 
 const std::filesystem::path& small_speaker_run() {
   static const std::filesystem::path run = [] {
-    const auto w = small_world();
     const auto out = temp_dir("small_speaker") / "run";
-    const auto r = run_cli({"train",
-                            "speaker",
-                            "--data",
-                            w.string(),
-                            "--train",
-                            (w / "R2R" / "R2R_train.json").string(),
-                            "--val",
-                            (w / "R2R" / "R2R_val_seen.json").string(),
-                            "--out",
-                            out.string(),
-                            "--iters",
-                            "4",
-                            "--val-every",
-                            "2",
-                            "--batch",
-                            "4",
-                            "--hidden",
-                            "16",
-                            "--embedding",
-                            "8",
-                            "--min-count",
-                            "1",
-                            "--object-min-count",
-                            "1"});
+    const auto r = run_cli(small_speaker_args(out, "4", "2"));
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("R2R_val_seen BLEU"), std::string::npos) << r.out;
     return out;
   }();
   return run;
-}
-
-// `args` with the value of `option` replaced.
-std::vector<std::string> with(std::vector<std::string> args, const std::string& option,
-                              const std::string& value) {
-  const auto it = std::find(args.begin(), args.end(), option);
-  EXPECT_NE(it, args.end()) << option;
-  if (it != args.end()) *(it + 1) = value;
-  return args;
 }
 
 std::vector<std::string> speak_args(const std::filesystem::path& routes, const std::filesystem::path& out) {
@@ -112,7 +80,7 @@ TEST(SpeakerCli, SpeaksRoutesThatLoadAndTrainAFollower) {
   const auto sampled = graph::Dataset::load(out / "sampled.json");
   for (const auto& p : sampled.paths()) EXPECT_EQ(p.instructions.size(), 2u);
   // The spoken routes augment a follower's training (alternate batches).
-  auto train = with(small_follower_args(out / "augmented", "1"), "--iters", "3");
+  auto train = with_option(small_follower_args(out / "augmented", "1"), "--iters", "3");
   train.insert(train.end(), {"--augment", (out / "spoken.json").string()});
   const auto t = run_cli(train);
   ASSERT_EQ(t.exit_code, 0) << t.err;
@@ -131,7 +99,7 @@ TEST(SpeakerCli, SpeaksRoutesThatLoadAndTrainAFollower) {
   EXPECT_NE(m.err.find("not in the follower's vocabulary (e.g. 'zorp')"), std::string::npos) << m.err;
   EXPECT_FALSE(std::filesystem::exists(out / "foreign" / "checkpoint.pt"));
   // Resuming without the augmentation is refused.
-  auto resume = with(small_follower_args(out / "augmented", "1"), "--iters", "4");
+  auto resume = with_option(small_follower_args(out / "augmented", "1"), "--iters", "4");
   resume.push_back("--resume");
   EXPECT_EQ(run_cli(resume).exit_code, 1);
 }

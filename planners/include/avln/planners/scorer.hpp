@@ -28,6 +28,7 @@
 #include <limits>
 #include <random>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace avln::planners {
@@ -115,6 +116,10 @@ class RandomScorer final : public Scorer {
   std::uint64_t seed_;
   std::vector<std::mt19937_64> rngs_;  // per slot
 };
+
+// The seed of a stream keyed by text (an instr_id, a route's key) under `seed`: the same key and seed
+// give the same stream whatever else is drawn (RandomScorer's episodes, the speaker's sampled routes).
+std::uint64_t keyed_seed(std::uint64_t seed, std::string_view key);
 
 // Uniform double in [0, 1) from the top 53 bits (the same on every standard library).
 inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
