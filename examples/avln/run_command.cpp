@@ -1,7 +1,7 @@
 // `avln run`: a trained follower or active agent (checkpoint) on R2R-format episodes, writing official
 // results; with exploration (--explore, or an active agent), planners::ActiveNavigator and its statistics;
-// with --beam N, planners::BeamSearch (a follower only), the listener's best route and the honest
-// trajectory (search walk included).
+// with --beam N, planners::BeamSearch (an active agent explores at each expansion), the best route and the
+// honest trajectory (search walk included).
 #include <algorithm>
 #include <avln/detail/json.hpp>
 #include <avln/evaluation/error.hpp>
@@ -80,96 +80,14 @@ std::optional<planners::BeamOptions> beam_options(const RunCliOptions& o, bool a
                         "needs --speaker");
   if (o.alpha_given && !o.alpha_from.empty())
     throw policy::Error("", "--alpha", "give --alpha or --alpha-from, not both");
-  if (active_checkpoint)
-    throw policy::Error(
-        o.checkpoint, "--beam",
-        "beam search with an active agent's checkpoint is not supported yet (use a follower)");
-  if (!o.explore.empty())
-    throw policy::Error("", "--beam", "beam search with --explore is not supported yet");
+  if (!o.stats.empty())
+    throw policy::Error("", "--stats",
+                        "the exploration statistics are the exploring navigator's, not --beam's");
+  if (!active_checkpoint && !o.explore.empty())
+    throw policy::Error("", "--beam",
+                        "a follower's look-ahead (--explore) gathers no knowledge and cannot follow the "
+                        "search's forks; beam search explores with an active agent's checkpoint");
   return planners::BeamOptions{.candidates = o.beam, .max_steps = o.max_steps};
-}
-
-// The speaker that rescores the beam's routes, with its own observations over the run's scans.
-struct BeamSpeaker {
-  policy::Speaker speaker;
-  policy::BuiltObservations observations;
-};
-
-BeamSpeaker load_beam_speaker(const std::string& checkpoint, const std::filesystem::path& data,
-                              const graph::ScanSet& scans) {
-  auto speaker = policy::Speaker::load(checkpoint);
-  auto observations = policy::build_observations(speaker.config().observations, data / "BBox", scans);
-  if (observations.features->feature_size() != speaker.config().feature_size)
-    throw policy::Error(checkpoint, "observations", "feature size differs from the checkpoint's");
-  return {std::move(speaker), std::move(observations)};
-}
-
-// The routes of a beam search over `episodes`, rescored by the speaker when there is one.
-std::vector<planners::BeamResult> search(policy::Follower& follower, const planners::BeamOptions& options,
-                                         const graph::ScanSet& scans,
-                                         const planners::ObservationSource& features,
-                                         std::span<const graph::Episode> episodes, std::size_t batch,
-                                         BeamSpeaker* speaker) {
-  follower.set_training(false);
-  planners::BeamSearch beam(scans, follower, options, &features);
-  auto found = beam.run_all(episodes, batch);
-  if (speaker) {
-    policy::SpeakerRouteScorer scorer(speaker->speaker, scans, *speaker->observations.features);
-    for (std::size_t i = 0; i < found.size(); ++i) planners::rescore(found[i], scorer, episodes[i]);
-  }
-  return found;
-}
-
-// The alpha of --alpha-from: the sweep's best SR on that file's episodes.
-planners::AlphaChoice sweep_on(const std::string& file, policy::Follower& follower,
-                               const planners::BeamOptions& options, const graph::ScanSet& scans,
-                               const planners::ObservationSource& features, std::size_t batch,
-                               BeamSpeaker& speaker) {
-  const auto val = graph::Dataset::load(file);
-  val.validate(scans);
-  policy::check_observations(scans, features, val.episodes(), file);
-  const auto found = search(follower, options, scans, features, val.episodes(), batch, &speaker);
-  std::vector<std::vector<double>> distances;
-  for (std::size_t i = 0; i < found.size(); ++i) {
-    const auto& e = val.episodes()[i];
-    if (!e.has_goal())
-      throw policy::Error(file, "instr_id " + e.instr_id, "--alpha-from needs episodes with goals");
-    const auto& scan = scans.scan(e.scan);
-    const auto goal = *scan.find(e.goal());
-    auto& d = distances.emplace_back();
-    for (const auto& c : found[i].candidates) d.push_back(scans.paths(e.scan).distance(c.end(), goal));
-  }
-  return planners::sweep_alpha(found, distances);
-}
-
-// Beam search over the follower; the honest trajectories of the best routes by alpha (0 without a
-// speaker: the listener's ranking).
-std::vector<graph::EpisodeResult> run_beam(policy::Follower& follower, const planners::BeamOptions& options,
-                                           const graph::ScanSet& scans,
-                                           const planners::ObservationSource& features,
-                                           std::span<const graph::Episode> episodes, const RunCliOptions& o,
-                                           BeamSpeaker* speaker, double alpha, std::string& summary) {
-  const auto found = search(follower, options, scans, features, episodes, o.batch, speaker);
-  std::vector<graph::EpisodeResult> results;
-  results.reserve(found.size());
-  double candidates = 0, expansions = 0, walk = 0;
-  for (const auto& r : found) {
-    results.push_back(
-        {r.instr_id, planners::submitted_trajectory(r, planners::choose(r, alpha), scans.scan(r.scan))});
-    candidates += static_cast<double>(r.candidates.size());
-    expansions += r.expansions;
-    walk += graph::geodesic_length(scans.paths(r.scan), r.search_walk);
-  }
-  const double n = std::max<double>(1.0, static_cast<double>(found.size()));
-  char line[200];
-  std::snprintf(
-      line, sizeof line,
-      "beam %d: %.2f routes and %.1f expansions per episode, search walk %.2f m per episode, alpha %.2f",
-      options.candidates, candidates / n, expansions / n, walk / n, alpha);
-  summary = line;
-  if (!o.candidates_out.empty())
-    graph::write_text_file_atomic(o.candidates_out, planners::beam_candidates_json(found, scans) + "\n");
-  return results;
 }
 
 // The model of a checkpoint, loaded with the encoder of its stored vocabulary: a follower, or an
@@ -198,6 +116,115 @@ Model load_model(const std::string& checkpoint, bool active) {
     m.follower = policy::Follower::load(checkpoint, encoder(policy::Follower::load(checkpoint, {}).config()));
   }
   return m;
+}
+
+// The speaker that rescores the beam's routes, with its own observations over the run's scans.
+struct BeamSpeaker {
+  policy::Speaker speaker;
+  policy::BuiltObservations observations;
+};
+
+BeamSpeaker load_beam_speaker(const std::string& checkpoint, const std::filesystem::path& data,
+                              const graph::ScanSet& scans) {
+  auto speaker = policy::Speaker::load(checkpoint);
+  auto observations = policy::build_observations(speaker.config().observations, data / "BBox", scans);
+  if (observations.features->feature_size() != speaker.config().feature_size)
+    throw policy::Error(checkpoint, "observations", "feature size differs from the checkpoint's");
+  return {std::move(speaker), std::move(observations)};
+}
+
+// What a beam search runs: the model, with an active agent the exploration at each expansion, and the
+// search's options.
+struct BeamSetup {
+  Model* model = nullptr;
+  std::optional<planners::BeamExploration> exploration;
+  planners::BeamOptions options;
+};
+
+// An active agent's beam exploration from the exploring navigator's options.
+planners::BeamExploration beam_exploration(const planners::ActiveOptions& a) {
+  return {.gate = a.gate,
+          .choice = a.exploration_choice,
+          .max_exploration_steps = a.max_exploration_steps,
+          .thresholds = a.thresholds,
+          .seed = a.exploration_seed};
+}
+
+// The routes of a beam search over `episodes`, rescored by the speaker when there is one.
+std::vector<planners::BeamResult> search(const BeamSetup& setup, const graph::ScanSet& scans,
+                                         const planners::ObservationSource& features,
+                                         std::span<const graph::Episode> episodes, std::size_t batch,
+                                         BeamSpeaker* speaker) {
+  Model& model = *setup.model;
+  std::optional<planners::BeamSearch> beam;
+  if (model.agent) {
+    model.agent->set_training(false);
+    beam.emplace(scans, *model.agent, *model.agent, *setup.exploration, setup.options, &features);
+  } else {
+    model.follower->set_training(false);
+    beam.emplace(scans, *model.follower, setup.options, &features);
+  }
+  auto found = beam->run_all(episodes, batch);
+  if (speaker) {
+    policy::SpeakerRouteScorer scorer(speaker->speaker, scans, *speaker->observations.features);
+    for (std::size_t i = 0; i < found.size(); ++i) planners::rescore(found[i], scorer, episodes[i]);
+  }
+  return found;
+}
+
+// The alpha of --alpha-from: the sweep's best SR on that file's episodes.
+planners::AlphaChoice sweep_on(const std::string& file, const BeamSetup& setup, const graph::ScanSet& scans,
+                               const planners::ObservationSource& features, std::size_t batch,
+                               BeamSpeaker& speaker) {
+  const auto val = graph::Dataset::load(file);
+  val.validate(scans);
+  policy::check_observations(scans, features, val.episodes(), file);
+  const auto found = search(setup, scans, features, val.episodes(), batch, &speaker);
+  std::vector<std::vector<double>> distances;
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    const auto& e = val.episodes()[i];
+    if (!e.has_goal())
+      throw policy::Error(file, "instr_id " + e.instr_id, "--alpha-from needs episodes with goals");
+    const auto& scan = scans.scan(e.scan);
+    const auto goal = *scan.find(e.goal());
+    auto& d = distances.emplace_back();
+    for (const auto& c : found[i].candidates) d.push_back(scans.paths(e.scan).distance(c.end(), goal));
+  }
+  return planners::sweep_alpha(found, distances);
+}
+
+// Beam search over the model; the honest trajectories of the best routes by alpha (0 without a speaker:
+// the listener's ranking).
+std::vector<graph::EpisodeResult> run_beam(const BeamSetup& setup, const graph::ScanSet& scans,
+                                           const planners::ObservationSource& features,
+                                           std::span<const graph::Episode> episodes, const RunCliOptions& o,
+                                           BeamSpeaker* speaker, double alpha, std::string& summary) {
+  const auto found = search(setup, scans, features, episodes, o.batch, speaker);
+  std::vector<graph::EpisodeResult> results;
+  results.reserve(found.size());
+  double candidates = 0, expansions = 0, explored = 0, walk = 0;
+  for (const auto& r : found) {
+    results.push_back(
+        {r.instr_id, planners::submitted_trajectory(r, planners::choose(r, alpha), scans.scan(r.scan))});
+    candidates += static_cast<double>(r.candidates.size());
+    expansions += r.expansions;
+    explored += r.explored_directions;
+    walk += graph::geodesic_length(scans.paths(r.scan), r.search_walk);
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(found.size()));
+  char line[240];
+  std::snprintf(line, sizeof line, "beam %d: %.2f routes and %.1f expansions per episode",
+                setup.options.candidates, candidates / n, expansions / n);
+  summary = line;
+  if (setup.exploration) {
+    std::snprintf(line, sizeof line, ", %.1f directions explored per episode", explored / n);
+    summary += line;
+  }
+  std::snprintf(line, sizeof line, ", search walk %.2f m per episode, alpha %.2f", walk / n, alpha);
+  summary += line;
+  if (!o.candidates_out.empty())
+    graph::write_text_file_atomic(o.candidates_out, planners::beam_candidates_json(found, scans) + "\n");
+  return results;
 }
 
 }  // namespace
@@ -236,10 +263,11 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
   std::optional<BeamSpeaker> speaker;
   if (beam && !o.speaker.empty()) speaker = load_beam_speaker(o.speaker, data, scans);
   if (beam) {
+    BeamSetup setup{&model, std::nullopt, *beam};
+    if (model.agent) setup.exploration = beam_exploration(*active);
     double alpha = speaker ? o.alpha : 0.0;
     if (!o.alpha_from.empty()) {
-      const auto chosen =
-          sweep_on(o.alpha_from, *model.follower, *beam, scans, *observations.features, o.batch, *speaker);
+      const auto chosen = sweep_on(o.alpha_from, setup, scans, *observations.features, o.batch, *speaker);
       alpha = chosen.alpha;
       std::printf("alpha %.2f: SR %.4f on %s (sweep of 0..1 by 0.01)\n", chosen.alpha, chosen.success_rate,
                   o.alpha_from.c_str());
@@ -251,7 +279,7 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
       w.raw("}\n");
       graph::write_text_file_atomic(o.alpha_out, w.take());
     }
-    results = run_beam(*model.follower, *beam, scans, *observations.features, dataset.episodes(), o,
+    results = run_beam(setup, scans, *observations.features, dataset.episodes(), o,
                        speaker ? &*speaker : nullptr, alpha, beam_line);
   } else if (!active) {
     results = policy::run_follower(*model.follower, scans, *observations.features, dataset.episodes(),
@@ -320,7 +348,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--stats", o->stats, "write the exploration statistics (JSON)");
   auto* beam = cmd->add_option("--beam", o->beam,
                                "beam search (EnvDrop's route collection) for N routes per episode, then the "
-                               "follower's best; the results hold the search walk too (honest TL)");
+                               "listener's best (or by --speaker); an active agent explores at each "
+                               "expansion (--explore, --explore-steps); the results hold the search walk "
+                               "too (honest TL)");
   cmd->add_option("--candidates-out", o->candidates_out,
                   "with --beam: write every route found (instr_id, path, listener mean, end) as JSON");
   cmd->add_option("--speaker", o->speaker,

@@ -6,41 +6,18 @@
 #include <cmath>
 #include <string>
 
+#include "exploration_rounds.hpp"
 #include "navigation_episode.hpp"
 
 namespace avln::planners {
 namespace {
-
-// An episode's direction in progress: the explorer's body, away from the navigation viewpoint.
-struct Exploration {
-  int direction = -1;
-  int step = 0;  // exploration viewpoints reached
-  graph::SimState state;
-  std::vector<graph::Candidate> candidates;
-  Walk walk;
-  bool on_teacher_path = false;
-};
 
 struct ActiveRun {
   detail::NavigationEpisode nav;
   ExplorationPlan plan;
   std::vector<NavigationStepRecord> records;
   bool stopped = false;
-  // This navigation step.
-  Logits logits;
-  std::vector<bool> explored;
-  bool deciding = false;
-  Exploration exploration;
 };
-
-// The best unexplored direction by `logits` (STOP excluded), or K when every direction is explored.
-int best_unexplored(const Logits& logits, const std::vector<bool>& explored) {
-  const int k = static_cast<int>(explored.size());
-  int best = k;
-  for (int d = 0; d < k; ++d)
-    if (!explored[d] && (best == k || logits[d] > logits[best])) best = d;
-  return best;
-}
 
 Walk mover_walk(Mover mover, const graph::Scan& scan, const ExplorationPlan& plan) {
   switch (mover) {
@@ -146,7 +123,7 @@ std::vector<ActiveEpisode> ActiveNavigator::run(std::span<const graph::Episode> 
   std::vector<ActiveRun> runs;
   runs.reserve(episodes.size());
   for (const auto& episode : episodes) {
-    ActiveRun run{detail::start_episode(*scans_, episode, teacher_needed), {}, {}, false, {}, {}, false, {}};
+    ActiveRun run{detail::start_episode(*scans_, episode, teacher_needed), {}, {}, false};
     run.plan.start = run.nav.state.viewpoint;
     runs.push_back(std::move(run));
   }
@@ -157,7 +134,8 @@ std::vector<ActiveEpisode> ActiveNavigator::run(std::span<const graph::Episode> 
   const detail::BatchGuard explorer_batch([this] { explorer_->end_exploration(); });
   const ObservationSource* nav_features = scorer_->needs_features() ? observations_ : nullptr;
   const ObservationSource* explore_features = explorer_->needs_features() ? observations_ : nullptr;
-  const int max_s = options_.max_exploration_steps;
+  const detail::ExplorationSettings settings{gate, options_.exploration_choice,
+                                             options_.max_exploration_steps, &options_.thresholds};
 
   std::vector<StepObservation> observations;
   std::vector<Logits> logits;
@@ -172,206 +150,39 @@ std::vector<ActiveEpisode> ActiveNavigator::run(std::span<const graph::Episode> 
     scorer_->score(observations, logits);
     const std::string stage = "step " + std::to_string(step);
     detail::check_logits(observations, logits, stage, "scorer");
-    std::vector<std::size_t> position(runs.size(), 0);  // slot -> index in observations
+    std::vector<detail::StepExploration> entries(observations.size());
     for (std::size_t j = 0; j < observations.size(); ++j) {
       auto& run = runs[observations[j].slot];
-      position[observations[j].slot] = j;
-      run.logits = logits[j];
-      const int k = observations[j].stop_action();
-      run.explored.assign(static_cast<std::size_t>(k), false);
-      run.deciding = gate != ExplorationGate::never && k > 0;
+      auto& entry = entries[j];
+      entry.nav = &run.nav;
+      entry.observation = &observations[j];
+      entry.state = run.nav.state;
+      entry.episode = &episodes[observations[j].slot];
+      entry.step = step;
+      entry.logits = logits[j];
       NavigationStepRecord record;
       record.viewpoint = run.nav.state.viewpoint;
-      record.candidates = k;
-      record.best_before = argmax_action(run.logits);
+      record.candidates = observations[j].stop_action();
+      record.best_before = argmax_action(entry.logits);
       record.teacher = observations[j].teacher_action;
       run.records.push_back(std::move(record));
       run.plan.steps.emplace_back();
     }
-
-    // Exploration rounds.
-    for (int round = 0;; ++round) {
-      // 1. Where to explore.
-      std::vector<std::size_t> deciding;
-      for (const auto& obs : observations)
-        if (runs[obs.slot].deciding) deciding.push_back(obs.slot);
-      if (deciding.empty()) break;
-      std::vector<int> choices(deciding.size(), 0);
-      if (gate == ExplorationGate::learned) {
-        std::vector<DirectionQuery> queries;
-        for (const std::size_t slot : deciding) {
-          const auto& run = runs[slot];
-          const auto& obs = observations[position[slot]];
-          DirectionQuery q;
-          q.navigation = &obs;
-          q.navigation_logits = &run.logits;
-          q.explored = &run.explored;
-          q.step = step;
-          q.round = round;
-          if (obs.teacher_action >= 0)
-            q.teacher_action = obs.teacher_action < obs.stop_action() && !run.explored[obs.teacher_action]
-                                   ? obs.teacher_action
-                                   : obs.stop_action();
-          queries.push_back(q);
-        }
-        std::vector<Logits> where;
-        explorer_->where(queries, where);
-        if (where.size() != queries.size())
-          throw Error("", stage + " round " + std::to_string(round) + " explorer",
-                      "where() returned " + std::to_string(where.size()) + " logit vectors for " +
-                          std::to_string(queries.size()) + " episodes");
-        for (std::size_t j = 0; j < queries.size(); ++j) {
-          const auto& run = runs[deciding[j]];
-          const int k = static_cast<int>(run.explored.size());
-          if (where[j].size() != k + 1)
-            throw Error(run.nav.scan->name(),
-                        detail::episode_item(episodes[deciding[j]]) + " " + stage + " explorer where()",
-                        "returned " + std::to_string(where[j].size()) + " logits for " +
-                            std::to_string(k + 1) + " choices");
-          for (int d = 0; d < k; ++d)
-            if (run.explored[d]) where[j][d] = kMaskedLogit;
-          choices[j] = detail::choose_action(options_.exploration_choice, where[j], queries[j].teacher_action,
-                                             exploration_rng_);
-        }
-        if (visitor) visitor->on_where(queries, where, choices);
-      } else {
-        for (std::size_t j = 0; j < deciding.size(); ++j) {
-          const auto& run = runs[deciding[j]];
-          const auto& obs = observations[position[deciding[j]]];
-          const int k = static_cast<int>(run.explored.size());
-          switch (gate) {
-            case ExplorationGate::all:
-              choices[j] = best_unexplored(run.logits, run.explored);
-              break;
-            case ExplorationGate::entropy:
-              choices[j] = softmax_entropy(run.logits) > options_.thresholds.at(step)
-                               ? best_unexplored(run.logits, run.explored)
-                               : k;
-              break;
-            case ExplorationGate::teacher:
-              choices[j] = round == 0 ? obs.teacher_action : k;
-              break;
-            case ExplorationGate::learned:
-            case ExplorationGate::never:
-              choices[j] = k;
-              break;
-          }
-        }
-      }
-
-      // 2. Start the chosen directions: the explorer moves through candidate k.
-      std::vector<std::size_t> exploring;
-      for (std::size_t j = 0; j < deciding.size(); ++j) {
-        auto& run = runs[deciding[j]];
-        const int k = static_cast<int>(run.explored.size());
-        if (choices[j] < 0 || choices[j] >= k) {
-          run.deciding = false;
-          continue;
-        }
-        const int direction = choices[j];
-        run.explored[direction] = true;
-        auto& e = run.exploration;
-        e = Exploration{};
-        e.direction = direction;
-        e.step = 1;
-        graph::Trajectory scratch;
-        e.state = move_to_candidate(run.nav.motion, run.nav.state, run.nav.candidates[direction], scratch);
-        e.walk.push_back(e.state.viewpoint);
-        e.on_teacher_path = direction == observations[position[deciding[j]]].teacher_action;
-        exploring.push_back(deciding[j]);
-      }
-      if (exploring.empty()) continue;  // every decider chose STOP: the next round finds none
-
-      // 3. Lock-step exploration walks.
-      std::vector<DirectionEnd> ends;
-      std::vector<std::size_t> walking = exploring;
-      while (!walking.empty()) {
-        std::vector<ExplorationQuery> queries;
-        for (const std::size_t slot : walking) {
-          auto& run = runs[slot];
-          auto& e = run.exploration;
-          e.candidates = graph::panorama_candidates(*run.nav.scan, e.state.viewpoint, e.state.view_index);
-          ExplorationQuery q;
-          q.observation =
-              detail::observe(run.nav, e.state, e.candidates, slot, episodes[slot], explore_features);
-          q.direction = e.direction;
-          q.step = e.step;
-          q.last = e.step == max_s;
-          q.on_teacher_path = e.on_teacher_path;
-          queries.push_back(std::move(q));
-        }
-        std::vector<Logits> explore;
-        explorer_->explore(queries, explore);
-        if (explore.size() != queries.size())
-          throw Error("", stage + " explorer explore()",
-                      "returned " + std::to_string(explore.size()) + " logit vectors for " +
-                          std::to_string(queries.size()) + " episodes");
-        for (std::size_t j = 0; j < queries.size(); ++j)
-          detail::check_logits({&queries[j].observation, 1}, {&explore[j], 1}, stage, "explorer explore()");
-        std::vector<int> moves(queries.size());
-        for (std::size_t j = 0; j < queries.size(); ++j) {
-          const auto& obs = queries[j].observation;
-          const Choice choice =
-              gate == ExplorationGate::teacher ? Choice::teacher : options_.exploration_choice;
-          moves[j] = detail::choose_action(choice, explore[j], obs.teacher_action, exploration_rng_);
-        }
-        if (visitor) visitor->on_explore(queries, explore, moves);
-        std::vector<std::size_t> still;
-        for (std::size_t j = 0; j < queries.size(); ++j) {
-          const std::size_t slot = walking[j];
-          auto& run = runs[slot];
-          auto& e = run.exploration;
-          const auto& obs = queries[j].observation;
-          if (queries[j].last || moves[j] < 0 || moves[j] >= obs.stop_action()) {
-            ends.push_back({slot, e.direction, e.step});
-            continue;
-          }
-          e.on_teacher_path = e.on_teacher_path && moves[j] == obs.teacher_action;
-          graph::Trajectory scratch;
-          e.state = move_to_candidate(run.nav.motion, e.state, e.candidates[moves[j]], scratch);
-          e.walk.push_back(e.state.viewpoint);
-          ++e.step;
-          still.push_back(slot);
-        }
-        walking = std::move(still);
-      }
-
-      // 4. Fold what was gathered into the navigation logits.
-      std::sort(ends.begin(), ends.end(),
-                [](const DirectionEnd& a, const DirectionEnd& b) { return a.slot < b.slot; });
-      std::vector<Logits> before;
-      std::vector<Logits*> targets;
-      for (const auto& end : ends) {
-        before.push_back(runs[end.slot].logits);
-        targets.push_back(&runs[end.slot].logits);
-      }
-      explorer_->fold(ends, targets);
-      std::vector<Logits> after;
-      for (std::size_t j = 0; j < ends.size(); ++j) {
-        auto& run = runs[ends[j].slot];
-        if (run.logits.size() != before[j].size())
-          throw Error(run.nav.scan->name(),
-                      detail::episode_item(episodes[ends[j].slot]) + " " + stage + " explorer fold()",
-                      "changed the number of navigation logits from " + std::to_string(before[j].size()) +
-                          " to " + std::to_string(run.logits.size()));
-        after.push_back(run.logits);
-        auto& record = run.records.back();
-        record.directions.push_back(ends[j].direction);
-        record.lengths.push_back(ends[j].steps);
-        record.walks.push_back(run.exploration.walk);
-        run.plan.steps.back().explorations.push_back(run.exploration.walk);
-        if (std::all_of(run.explored.begin(), run.explored.end(), [](bool x) { return x; }))
-          run.deciding = false;
-      }
-      if (visitor) visitor->on_fold(ends, before, after);
-    }
+    detail::run_exploration_rounds(entries, *explorer_, settings, exploration_rng_, explore_features, visitor,
+                                   stage);
 
     // The navigation decision on the logits the exploration left.
     logits.resize(observations.size());
     actions.resize(observations.size());
     for (std::size_t j = 0; j < observations.size(); ++j) {
       auto& run = runs[observations[j].slot];
-      logits[j] = run.logits;
+      logits[j] = std::move(entries[j].logits);
+      for (auto& direction : entries[j].explored) {
+        run.records.back().directions.push_back(direction.direction);
+        run.records.back().lengths.push_back(static_cast<int>(direction.walk.size()));
+        run.records.back().walks.push_back(direction.walk);
+        run.plan.steps.back().explorations.push_back(std::move(direction.walk));
+      }
       actions[j] =
           detail::choose_action(options_.navigation.choice, logits[j], observations[j].teacher_action, rng_);
       run.records.back().best_after = argmax_action(logits[j]);

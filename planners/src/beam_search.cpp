@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "beam_frontier.hpp"
+#include "exploration_rounds.hpp"
 #include "navigation_episode.hpp"
 
 namespace avln::planners {
@@ -49,6 +50,7 @@ struct EpisodeSearch {
   std::vector<graph::VertexId> walk;
   std::size_t pending = BeamState::kNoParent;  // the state popped for expansion this iteration
   int iterations = 0;
+  int explored_directions = 0;
   bool running = true;
 
   Expansion& expansion(std::size_t state) { return expansions[expansion_of.at(state)]; }
@@ -66,6 +68,19 @@ struct EpisodeSearch {
     if (walk.back() == v) return;
     const auto path = memory.shortest_path(walk.back(), v, kWalkPaths);
     walk.insert(walk.end(), path.begin() + 1, path.end());
+  }
+
+  // Walks out along each direction explored at viewpoint `from`, from `from` each time, and learns what
+  // it sees there.
+  void walk_explorations(graph::VertexId from, std::span<const detail::ExploredDirection> explored) {
+    for (const auto& direction : explored) {
+      walk_to(from);
+      for (std::size_t i = 0; i < direction.walk.size(); ++i) {
+        walk.push_back(direction.walk[i]);
+        memory.observe(direction.walk[i], direction.seen[i]);
+      }
+    }
+    explored_directions += static_cast<int>(explored.size());
   }
 };
 
@@ -202,6 +217,30 @@ BeamSearch::BeamSearch(const graph::ScanSet& scans, Scorer& scorer, BeamOptions 
     throw Error("", "beam search", "the scorer needs features but no observation source was given");
 }
 
+BeamSearch::BeamSearch(const graph::ScanSet& scans, Scorer& scorer, ExplorationPolicy& explorer,
+                       BeamExploration exploration, BeamOptions options,
+                       const ObservationSource* observations)
+    : BeamSearch(scans, scorer, options, observations) {
+  explorer_ = &explorer;
+  exploration_ = std::move(exploration);
+  exploration_rng_.seed(exploration_.seed);
+  const std::string what = "beam exploration";
+  if (exploration_.max_exploration_steps < 1)
+    throw Error("", what,
+                "max_exploration_steps " + std::to_string(exploration_.max_exploration_steps) +
+                    ": must be at least 1");
+  if (exploration_.gate == ExplorationGate::teacher || exploration_.choice == Choice::teacher)
+    throw Error("", what, "the teacher needs the goal, which beam search does not use");
+  if (exploration_.gate == ExplorationGate::entropy)
+    exploration_.thresholds.require_steps(options.max_steps, "entropy thresholds");
+  if (dynamic_cast<const LookaheadExplorer*>(&explorer) != nullptr)
+    throw Error("", what,
+                "LookaheadExplorer forks the scorer's begin() slots and cannot follow the search's forks; "
+                "it gathers no knowledge either, so a search with it would only walk further");
+  if (explorer.needs_features() && observations == nullptr)
+    throw Error("", what, "the explorer needs features but no observation source was given");
+}
+
 std::vector<BeamResult> BeamSearch::run(std::span<const graph::Episode> episodes) {
   std::vector<EpisodeSearch> searches;
   searches.reserve(episodes.size());
@@ -209,7 +248,16 @@ std::vector<BeamResult> BeamSearch::run(std::span<const graph::Episode> episodes
 
   scorer_->begin(episodes);
   const detail::BatchGuard batch([this] { scorer_->end(); });
+  if (explorer_) explorer_->begin_exploration(episodes);
+  const detail::BatchGuard exploration_batch([this] {
+    if (explorer_) explorer_->end_exploration();
+  });
   const ObservationSource* features = scorer_->needs_features() ? observations_ : nullptr;
+  const ObservationSource* explore_features =
+      explorer_ && explorer_->needs_features() ? observations_ : nullptr;
+  const detail::ExplorationSettings settings{exploration_.gate, exploration_.choice,
+                                             exploration_.max_exploration_steps, &exploration_.thresholds};
+  std::vector<detail::StepExploration> entries;
   std::vector<StepObservation> observations;
   std::vector<Logits> logits;
   std::vector<std::size_t> parents, scored, forks;
@@ -259,7 +307,30 @@ std::vector<BeamResult> BeamSearch::run(std::span<const graph::Episode> episodes
     }
     logits.clear();
     scorer_->score(observations, logits);
-    detail::check_logits(observations, logits, "beam iteration " + std::to_string(iteration), "scorer");
+    const std::string stage = "beam iteration " + std::to_string(iteration);
+    detail::check_logits(observations, logits, stage, "scorer");
+    if (explorer_) {
+      entries.assign(scored.size(), {});
+      for (std::size_t j = 0; j < scored.size(); ++j) {
+        auto& s = searches[scored[j]];
+        const Expansion& x = s.expansions.back();
+        auto& entry = entries[j];
+        entry.nav = &s.nav;
+        entry.observation = &observations[j];
+        entry.state = x.sim;
+        entry.episode = &episodes[scored[j]];
+        entry.step = x.depth;
+        entry.may_explore = x.depth < options_.max_steps;
+        entry.logits = std::move(logits[j]);
+      }
+      detail::run_exploration_rounds(entries, *explorer_, settings, exploration_rng_, explore_features,
+                                     nullptr, stage);
+      for (std::size_t j = 0; j < scored.size(); ++j) {
+        auto& s = searches[scored[j]];
+        s.walk_explorations(s.expansions.back().sim.viewpoint, entries[j].explored);
+        logits[j] = std::move(entries[j].logits);
+      }
+    }
     for (std::size_t j = 0; j < scored.size(); ++j) {
       auto& s = searches[scored[j]];
       offer_children(s, s.expansions.back(), logits[j], options_.max_steps);
@@ -278,6 +349,7 @@ std::vector<BeamResult> BeamSearch::run(std::span<const graph::Episode> episodes
     r.search_walk = std::move(s.walk);
     r.iterations = s.iterations;
     r.expansions = static_cast<int>(s.expansions.size());
+    r.explored_directions = s.explored_directions;
     results.push_back(std::move(r));
   }
   return results;

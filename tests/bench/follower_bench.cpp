@@ -128,6 +128,31 @@ void BM_BeamSearch(benchmark::State& state) {
   state.counters["expansions/episode"] = static_cast<double>(expansions) / n;
 }
 
+// The same search with an (untrained) active agent exploring at each expansion with its learned gate,
+// S = 4 (range 0): the cost of the exploration rounds per expansion.
+void BM_BeamSearchActive(benchmark::State& state) {
+  policy::configure_process_runtime(1);
+  const auto& w = world();
+  policy::ActiveAgent agent(w.follower(), {}, 1);
+  const auto& episodes = w.train->episodes();
+  const std::span<const graph::Episode> batch(episodes.data(), 64);
+  planners::BeamSearch beam(*w.scans, agent, agent,
+                            {.max_exploration_steps = static_cast<int>(state.range(0))}, {.candidates = 5},
+                            &w.features);
+  std::size_t expansions = 0, directions = 0;
+  for (auto _ : state) {
+    const auto results = beam.run(batch);
+    for (const auto& r : results) {
+      expansions += static_cast<std::size_t>(r.expansions);
+      directions += static_cast<std::size_t>(r.explored_directions);
+    }
+  }
+  const auto n = static_cast<double>(state.iterations() * batch.size());
+  state.counters["episodes/s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+  state.counters["expansions/episode"] = static_cast<double>(expansions) / n;
+  state.counters["directions/episode"] = static_cast<double>(directions) / n;
+}
+
 // Mean steps per episode and candidates per step of the teacher rollouts (inputs of the Python peer).
 void BM_RolloutShape(benchmark::State& state) {
   const auto& w = world();
@@ -176,6 +201,7 @@ BENCHMARK(BM_TrainActiveSampled)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)-
 BENCHMARK(BM_TrainMix)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_Inference)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_BeamSearch)->Unit(benchmark::kMillisecond)->MinTime(5);
+BENCHMARK(BM_BeamSearchActive)->Arg(4)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_RolloutShape)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

@@ -1,6 +1,6 @@
-// `avln run --beam N` on a small synthetic world: the honest results (search walk, then the follower's
-// best route) that the strict evaluator accepts, the candidates file, and the refusals (each a one-line
-// error, exit 1, nothing written).
+// `avln run --beam N` on a small synthetic world: the honest results (search walk, then the best route)
+// that the strict evaluator accepts, the candidates file, an active agent's search with exploration, and
+// the refusals (each a one-line error, exit 1, nothing written).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -99,10 +99,15 @@ TEST(BeamCli, BadBeamOptionsAreOneLineErrors) {
                  "--beam: -2: must be at least 1");
   expect_refused(out, run_args(out, {"--candidates-out", c}), "--candidates-out: needs --beam");
   expect_refused(out, run_args(out, {"--beam", "3", "--explore", "all"}),
-                 "--beam: beam search with --explore is not supported yet");
+                 "--beam: a follower's look-ahead (--explore) gathers no knowledge and cannot follow the "
+                 "search's forks; beam search explores with an active agent's checkpoint");
+  expect_refused(out, run_args(out, {"--beam", "3", "--stats", c}),
+                 "--stats: the exploration statistics are the exploring navigator's, not --beam's");
 }
 
-TEST(BeamCli, AnActiveAgentsCheckpointIsNotSupportedYet) {
+// An active agent explores at each expansion: the summary counts the directions, the strict evaluator
+// accepts every trajectory, and gate `never` walks no further than the plain search of its follower.
+TEST(BeamCli, AnActiveAgentExploresAtEachExpansion) {
   const auto dir = temp_dir("beam_cli_active");
   const auto w = small_world();
   const auto trained = run_cli({"train",
@@ -133,9 +138,23 @@ TEST(BeamCli, AnActiveAgentsCheckpointIsNotSupportedYet) {
                                 "4"});
   ASSERT_EQ(trained.exit_code, 0) << trained.err;
   const auto active = dir / "run" / "steps-1" / "best.pt";
-  expect_refused(
-      dir, run_args(dir, {"--beam", "2"}, active),
-      active.string() + ": --beam: beam search with an active agent's checkpoint is not supported yet");
+  const auto r = run_cli(run_args(dir, {"--beam", "2", "--explore-steps", "1"}, active));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("beam 2: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" directions explored per episode"), std::string::npos) << r.out;
+  const auto dataset = graph::Dataset::load(w / "R2R" / "R2R_val_unseen.json");
+  const auto scans = graph::ScanSet::load(w / "connectivity", dataset.scans());
+  const evaluation::Evaluator ev(scans, dataset.episodes(), {.variant = evaluation::Variant::mp});
+  const auto explored = ev.evaluate(evaluation::read_results(dir / "results.json"), "results.json").summary;
+  EXPECT_EQ(explored.num_scored, dataset.episodes().size());
+  std::filesystem::remove(dir / "results.json");
+  const auto never = run_cli(run_args(dir, {"--beam", "2", "--explore", "never"}, active));
+  ASSERT_EQ(never.exit_code, 0) << never.err;
+  const auto plain = ev.evaluate(evaluation::read_results(dir / "results.json"), "results.json").summary;
+  EXPECT_GT(explored.length, plain.length);
+  std::filesystem::remove(dir / "results.json");
+  expect_refused(dir, run_args(dir, {"--beam", "2", "--explore", "teacher"}, active),
+                 "beam exploration: the teacher needs the goal, which beam search does not use");
 }
 
 }  // namespace

@@ -26,17 +26,32 @@
 //   makes no move. EnvDrop relaxes its Floyd paths through expanded viewpoints only; here a path may
 //   also pass through a candidate seen from two expanded viewpoints (a real edge each way).
 //
-// Lifetimes and threads: a BeamSearch refers to its scans, scorer and observation source, which must
-// outlive it (a temporary ScanSet is refused). run() drives the scorer: one search, with its own
-// scorer, per thread.
+// - With an ExplorationPolicy (the active agent), every expansion explores before its children are
+//   offered: after the scorer's logits, the exploration rounds of ActiveNavigator (gate, explorer walks
+//   of up to S steps, knowledge folded into the logits) run at the expanded viewpoint, and the children
+//   get the log-probabilities of the folded logits. The agent really walks each explored direction: the
+//   search walk goes out along it and, for the next direction or the next expansion, on through what it
+//   knows (the exploration viewpoints and their candidates join the memory graph). A state at
+//   `max_steps` moves, which offers STOP only, is not explored. Gate `never` gives exactly the search
+//   without an explorer. The explorer keeps its per-slot state through Scorer::reorder, as
+//   policy::ActiveAgent (both the scorer and the explorer) does; LookaheadExplorer does not and is
+//   refused.
+//
+// Lifetimes and threads: a BeamSearch refers to its scans, scorer, explorer and observation source,
+// which must outlive it (a temporary ScanSet is refused). run() drives the scorer: one search, with its
+// own scorer, per thread.
 #pragma once
 
 #include <avln/graph/data/trajectory.hpp>
 #include <avln/graph/scan_set.hpp>
+#include <avln/planners/active_navigator.hpp>
+#include <avln/planners/exploration.hpp>
 #include <avln/planners/observation_source.hpp>
 #include <avln/planners/scorer.hpp>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <random>
 #include <span>
 #include <string>
 #include <vector>
@@ -47,6 +62,16 @@ struct BeamOptions {
   int candidates = 5;        // finished routes per episode (EnvDrop's --candidates; its author used 5)
   int max_expansions = 300;  // search iterations per episode (EnvDrop's loop bound)
   int max_steps = 35;        // moves per route; a state at this depth offers only STOP (EnvDrop's maxAction)
+};
+
+// Exploration at each expansion (an active agent's beam search). The gate and the choices of
+// ActiveOptions; the teacher gate and teacher choices are refused (the search uses no goal).
+struct BeamExploration {
+  ExplorationGate gate = ExplorationGate::learned;
+  Choice choice = Choice::argmax;     // the learned gate's and the exploration steps' choices
+  int max_exploration_steps = 4;      // S >= 1
+  EntropyThresholds thresholds = {};  // the entropy gate's: one per depth below max_steps
+  std::uint64_t seed = 0;             // for Choice::sample
 };
 
 // One finished route.
@@ -68,8 +93,9 @@ struct BeamResult {
   // The viewpoints the agent walked during the search, one entry per arrival (consecutive entries are
   // graph neighbours), from the start and back to it.
   std::vector<graph::VertexId> search_walk;
-  int iterations = 0;  // states popped
-  int expansions = 0;  // states scored (popped states other than STOP)
+  int iterations = 0;           // states popped
+  int expansions = 0;           // states scored (popped states other than STOP)
+  int explored_directions = 0;  // directions explored, over all expansions
 };
 
 class BeamSearch {
@@ -81,11 +107,19 @@ class BeamSearch {
              const ObservationSource* observations = nullptr);
   BeamSearch(const graph::ScanSet&& scans, Scorer& scorer, BeamOptions options,
              const ObservationSource* observations = nullptr) = delete;
+  // The search with exploration at each expansion (above). Throws planners::Error ("", "beam
+  // exploration", ...) besides: max_exploration_steps below 1, a teacher gate or choice, an entropy gate
+  // whose thresholds do not cover max_steps depths, a LookaheadExplorer, and missing features.
+  BeamSearch(const graph::ScanSet& scans, Scorer& scorer, ExplorationPolicy& explorer,
+             BeamExploration exploration, BeamOptions options, const ObservationSource* observations);
+  BeamSearch(const graph::ScanSet&& scans, Scorer&, ExplorationPolicy&, BeamExploration, BeamOptions,
+             const ObservationSource*) = delete;
 
   // Searches the episodes as one lock-step batch; results in episode order. Calls scorer.begin(episodes),
   // reorder() and score() once per iteration, and end() once after a begin() that returned, also when
-  // an iteration throws. Throws planners::Error as Navigator::run does (unknown scan or viewpoint, empty
-  // path, logits of the wrong size).
+  // an iteration throws (with an explorer: its begin_exploration() after the scorer's begin() and its
+  // end_exploration() before the scorer's end()). Throws planners::Error as Navigator::run does (unknown scan
+  // or viewpoint, empty path, logits of the wrong size).
   std::vector<BeamResult> run(std::span<const graph::Episode> episodes);
   // Searches all episodes in consecutive batches of `batch_size` (> 0).
   std::vector<BeamResult> run_all(std::span<const graph::Episode> episodes, std::size_t batch_size);
@@ -97,6 +131,9 @@ class BeamSearch {
   Scorer* scorer_;
   BeamOptions options_;
   const ObservationSource* observations_;
+  ExplorationPolicy* explorer_ = nullptr;
+  BeamExploration exploration_;
+  std::mt19937_64 exploration_rng_;
 };
 
 // The honest trajectory to submit for `result` with candidate `chosen`: the search walk, one entry per
