@@ -90,8 +90,9 @@ void write_text_file_atomic(const std::filesystem::path& path, std::string_view 
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.flush();
     if (!out) {
+      const int error = errno;
       std::filesystem::remove(tmp);
-      throw Error(path.string(), "", "write failed");
+      throw Error(path.string(), "", std::string("write failed: ") + std::strerror(error));
     }
   }
   std::error_code ec;

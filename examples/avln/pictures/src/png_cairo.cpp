@@ -6,11 +6,12 @@
 #include <dlfcn.h>
 
 #include <avln/graph/error.hpp>
+#include <avln/graph/io.hpp>
 #include <avln/pictures/picture_file.hpp>
 #include <cmath>
 #include <memory>
 #include <numbers>
-#include <system_error>
+#include <string>
 
 namespace avln::pictures {
 namespace {
@@ -20,7 +21,7 @@ namespace {
 #define AVLN_CAIRO_FUNCTIONS(X)                                                         \
   X(image_surface_create) X(surface_destroy) X(create) X(destroy) X(set_line_cap)      \
   X(set_line_join) X(set_source_rgba) X(paint) X(status) X(status_to_string)          \
-  X(surface_flush) X(surface_write_to_png) X(move_to) X(line_to) X(close_path)        \
+  X(surface_flush) X(surface_write_to_png_stream) X(move_to) X(line_to) X(close_path)        \
   X(new_sub_path) X(arc) X(rectangle) X(select_font_face) X(set_font_size)            \
   X(text_extents) X(show_text) X(new_path) X(fill) X(fill_preserve) X(set_line_width) \
   X(set_dash) X(stroke)
@@ -138,17 +139,18 @@ void write_png(const Picture& picture, const std::filesystem::path& file) {
     throw avln::Error(file.string(), "",
                       std::string("cairo: ") + cairo().status_to_string(cairo().status(cr.get())));
   cairo().surface_flush(surface.get());
-  const auto temporary = std::filesystem::path(file.string() + ".tmp");
-  const auto status = cairo().surface_write_to_png(surface.get(), temporary.c_str());
-  if (status != CAIRO_STATUS_SUCCESS) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
+  // Encoded in memory, then written as every output is (graph::write_text_file_atomic), so that a full
+  // disk gives the same error and leaves nothing behind.
+  std::string png;
+  const auto append = [](void* closure, const unsigned char* data, unsigned int length) {
+    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+    return CAIRO_STATUS_SUCCESS;
+  };
+  const auto status = cairo().surface_write_to_png_stream(surface.get(), append, &png);
+  if (status != CAIRO_STATUS_SUCCESS)
     throw avln::Error(file.string(), "",
-                      std::string("cannot write PNG: ") + cairo().status_to_string(status));
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, file, ec);
-  if (ec) throw avln::Error(file.string(), "", "cannot write: " + ec.message());
+                      std::string("cannot encode PNG: ") + cairo().status_to_string(status));
+  graph::write_text_file_atomic(file, png);
 }
 
 }  // namespace avln::pictures
