@@ -1,6 +1,6 @@
 // Training killed with kill -9 at seeded random moments and resumed each time ends with the same
-// checkpoint, byte for byte, as an uninterrupted run: the follower's and the speaker's run folders
-// (checkpoints written atomically, the log truncated to the checkpoint on resume).
+// checkpoint, byte for byte, as an uninterrupted run: the follower's, the speaker's and the active
+// agent's run folders (checkpoints written atomically, the log truncated to the checkpoint on resume).
 #include <gtest/gtest.h>
 
 #include <avln/graph/io.hpp>
@@ -31,6 +31,38 @@ std::vector<std::string> follower_args(const std::filesystem::path& out) {
   return args;
 }
 
+// The active agent on one curriculum stage (S = 1): its files are in the stage's folder steps-1.
+std::vector<std::string> active_args(const std::filesystem::path& out) {
+  const auto w = small_world();
+  return {"train",
+          "active",
+          "--follower",
+          small_follower_checkpoint().string(),
+          "--data",
+          w.string(),
+          "--train",
+          (w / "R2R" / "R2R_train.json").string(),
+          "--val",
+          (w / "R2R" / "R2R_val_unseen.json").string(),
+          "--out",
+          out.string(),
+          "--curriculum",
+          "1",
+          "--iters",
+          "40",
+          "--val-every",
+          "4",
+          "--batch",
+          "2",
+          "--knowledge",
+          "8",
+          "--object-min-count",
+          "1",
+          "--max-steps",
+          "4",
+          "--quiet"};
+}
+
 // Runs `args` (an avln-learn command line) killed with SIGKILL after `seconds`; its exit code (137 when
 // the kill landed first).
 int run_killed(const std::vector<std::string>& args, double seconds) {
@@ -42,8 +74,10 @@ int run_killed(const std::vector<std::string>& args, double seconds) {
   return run_process(command).exit_code;
 }
 
+// `stage`: the folder of the run's checkpoints inside --out ("" for the run folder itself).
 void expect_kills_leave_no_trace(const std::string& name,
-                                 std::vector<std::string> (*make)(const std::filesystem::path&)) {
+                                 std::vector<std::string> (*make)(const std::filesystem::path&),
+                                 const std::string& stage = "") {
   const auto dir = temp_dir("kill_resume_" + name);
   const auto whole_args = make(dir / "whole");
   const auto start = std::chrono::steady_clock::now();
@@ -55,7 +89,7 @@ void expect_kills_leave_no_trace(const std::string& name,
   int killed = 0;
   for (int attempt = 0; attempt < 12; ++attempt) {
     auto args = make(dir / "killed");
-    if (std::filesystem::exists(dir / "killed" / "checkpoint.pt"))
+    if (std::filesystem::exists(dir / "killed" / stage / "checkpoint.pt"))
       args.push_back("--resume");
     else if (std::filesystem::exists(dir / "killed"))
       args.push_back("--overwrite");
@@ -70,18 +104,23 @@ void expect_kills_leave_no_trace(const std::string& name,
     ++killed;
   }
   auto finish = make(dir / "killed");
-  finish.push_back(std::filesystem::exists(dir / "killed" / "checkpoint.pt") ? "--resume" : "--overwrite");
+  finish.push_back(std::filesystem::exists(dir / "killed" / stage / "checkpoint.pt") ? "--resume"
+                                                                                     : "--overwrite");
   ASSERT_EQ(run_cli(finish).exit_code, 0) << name;
   EXPECT_GT(killed, 0) << name << ": no kill landed before the run ended";
   // The log's lines hold timings (it_per_s, elapsed_s); the model, optimizer and best files are compared.
   for (const char* file : {"checkpoint.pt", "best.pt", "best.json"})
-    EXPECT_EQ(graph::read_text_file(dir / "whole" / file), graph::read_text_file(dir / "killed" / file))
+    EXPECT_EQ(graph::read_text_file(dir / "whole" / stage / file),
+              graph::read_text_file(dir / "killed" / stage / file))
         << name << " " << file;
 }
 
 TEST(KillResumeCli, TheSpeakerEndsAsIfNeverKilled) { expect_kills_leave_no_trace("speaker", speaker_args); }
 TEST(KillResumeCli, TheFollowerEndsAsIfNeverKilled) {
   expect_kills_leave_no_trace("follower", follower_args);
+}
+TEST(KillResumeCli, TheActiveAgentEndsAsIfNeverKilled) {
+  expect_kills_leave_no_trace("active", active_args, "steps-1");
 }
 
 }  // namespace
