@@ -1,5 +1,5 @@
 // Same seed, same bytes: every command that draws randomness, run twice (synth, baseline random,
-// routes sample, train follower, run with sampling-free inference on 1 and 2 threads).
+// routes sample, train follower, demo, run with sampling-free inference on 1 and 2 threads).
 #include <gtest/gtest.h>
 
 #include <avln/graph/io.hpp>
@@ -94,6 +94,18 @@ TEST(Reproducibility, TrainTwiceAndRunOnOneOrTwoThreads) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_TRUE(bytes(dir / "run-1.json") == bytes(dir / "run-2.json"));
+}
+
+// The demo twice: the same world, results and follower (run.json names its own folder and the log
+// holds timings, so those two are left out). `avln speak` twice: SpeakerCli.
+TEST(Reproducibility, DemoTwiceGivesTheSameWorldResultsAndFollower) {
+  const auto dir = temp_dir("repro_demo");
+  for (const char* name : {"a", "b"})
+    ASSERT_EQ(run_cli({"demo", "--out", (dir / name).string(), "--follower-iterations", "12"}).exit_code, 0);
+  expect_same_tree(dir / "a" / "world", dir / "b" / "world");
+  expect_same_tree(dir / "a" / "results", dir / "b" / "results");
+  for (const char* file : {"checkpoint.pt", "best.pt", "best.json"})
+    EXPECT_TRUE(bytes(dir / "a" / "follower" / file) == bytes(dir / "b" / "follower" / file)) << file;
 }
 #endif
 
