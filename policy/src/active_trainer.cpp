@@ -339,6 +339,8 @@ ActiveTrainer::ActiveTrainer(ActiveAgent& agent, const graph::ScanSet& scans,
                     "training needs episodes with goals");
   if (options.navigation.batch < 1) throw Error("", "batch", "must be positive");
   if (options.max_exploration_steps < 1) throw Error("", "max exploration steps", "must be at least 1");
+  if (augment.speaker.speaker)
+    throw Error("", "augmentation set", "on-the-fly back-translation is implemented for the follower only");
   check_observations(scans, observations, train, "training set");
   check_observations(scans, observations, augment.episodes, "augmentation set");
   if (observations.feature_size() != agent.follower_config().feature_size)
@@ -360,8 +362,10 @@ IterationLosses ActiveTrainer::step() {
   auto& explorer = detail::ActiveAccess::explorer(*s.agent);
   const auto saved = s.progress;
   try {
-    const auto [batch, ml_weight] = detail::next_iteration_batch(s.progress, s.train, s.augment,
-                                                                 nav_options.batch, nav_options.ml_weight);
+    const auto next = detail::next_iteration_batch(s.progress, s.train, s.augment, nav_options.batch,
+                                                   nav_options.ml_weight);
+    const auto& batch = next.episodes;
+    const double ml_weight = next.ml_weight;
     const detail::GeneratorStreamScope stream(s.progress.dropout_rng);
     IterationLosses out;
     torch::Tensor loss = torch::zeros({});

@@ -149,6 +149,20 @@ std::size_t Follower::parameter_count() const {
   return n;
 }
 
+void Follower::set_batch_mask(std::vector<float> mask) {
+  auto& m = *impl_;
+  if (mask.empty()) {
+    m.batch_mask = torch::Tensor();
+    return;
+  }
+  const auto visual = m.config.observations.visual_size();
+  if (mask.size() != visual)
+    throw Error("", "follower",
+                "a batch mask of " + std::to_string(mask.size()) + " entries for " + std::to_string(visual) +
+                    " visual columns");
+  m.batch_mask = torch::tensor(mask, torch::kFloat);
+}
+
 void Follower::begin(std::span<const graph::Episode> episodes) {
   auto& m = *impl_;
   detail::begin_batch(m, episodes, m.recorder && m.recorder->keep_graph);
@@ -250,7 +264,11 @@ void begin_batch(Follower::Impl& m, std::span<const graph::Episode> episodes, bo
   std::tie(m.ctx, m.h_tilde, m.c) = m.net->encoder(tokens, torch::tensor(lengths, torch::kLong));
   m.lang_mask = tokens.eq(0);
   m.environment_masks.clear();
-  if (m.net->is_training() && m.config.environment_dropout > 0) {
+  const bool masked = m.net->is_training() && m.batch_mask.defined();
+  m.net->decoder->features_dropped = masked;
+  if (masked) {
+    for (const auto& episode : episodes) m.environment_masks.emplace(episode.scan, m.batch_mask);
+  } else if (m.net->is_training() && m.config.environment_dropout > 0) {
     std::vector<std::string> scans;
     for (const auto& episode : episodes) scans.push_back(episode.scan);
     m.environment_masks = environment_masks(

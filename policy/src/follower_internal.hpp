@@ -112,6 +112,7 @@ struct Follower::Impl {
   torch::Tensor ctx, lang_mask, h_tilde, c;
   std::vector<std::string> instr_ids;
   std::map<std::string, torch::Tensor> environment_masks;  // per scan; training with environment_dropout
+  torch::Tensor batch_mask;                                // Follower::set_batch_mask's, or undefined
 };
 
 }  // namespace avln::policy

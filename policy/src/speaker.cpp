@@ -184,6 +184,24 @@ torch::Tensor token_batch(std::span<const std::vector<std::int64_t>> tokens, std
 
 SpeakerNet& speaker_net(Speaker& speaker) { return SpeakerAccess::impl(speaker).net; }
 
+std::uint64_t parameter_fingerprint(const Speaker& speaker) {
+  const auto& impl = SpeakerAccess::impl(speaker);
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  const auto add = [&hash](const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) hash = (hash ^ bytes[i]) * 0x100000001b3ull;
+  };
+  std::string text = impl.config.to_json();
+  for (const auto& token : impl.config.vocabulary) text += "\n" + token;
+  add(text.data(), text.size());
+  for (const auto& p : impl.net->named_parameters()) {
+    add(p.key().data(), p.key().size());
+    const auto values = p.value().detach().contiguous();
+    add(values.data_ptr(), static_cast<std::size_t>(values.numel()) * values.element_size());
+  }
+  return hash;
+}
+
 void write_speaker(CheckpointWriter& w, const Speaker& speaker) {
   const auto& impl = SpeakerAccess::impl(speaker);
   w.string("speaker/config", impl.config.to_json());
@@ -281,7 +299,19 @@ std::vector<std::vector<std::int64_t>> Speaker::generate(std::span<const planner
   const int max_length = options.max_length > 0 ? options.max_length : m.config.max_instruction_length - 2;
   const auto b = static_cast<std::int64_t>(routes.size());
   const torch::NoGradGuard no_grad;
-  const auto encoded = m.net->encode(detail::route_batch(routes, m.config.feature_size));
+  auto batch = detail::route_batch(routes, m.config.feature_size);
+  if (!options.visual_mask.empty()) {
+    const auto visual = m.net->visual_size;
+    if (static_cast<std::int64_t>(options.visual_mask.size()) != visual)
+      throw Error("", "speaker",
+                  "a visual mask of " + std::to_string(options.visual_mask.size()) + " entries for " +
+                      std::to_string(visual) + " visual columns");
+    const auto mask = torch::tensor(options.visual_mask, torch::kFloat);
+    const auto scale = torch::cat({mask, torch::ones({m.config.feature_size - visual})});
+    batch.actions.mul_(scale);
+    batch.panoramas.mul_(scale);
+  }
+  const auto encoded = m.net->encode(batch);
   const auto hidden = m.config.hidden;
   std::tuple<torch::Tensor, torch::Tensor> state{torch::zeros({1, b, hidden}), torch::zeros({1, b, hidden})};
   auto previous = torch::full({b, 1}, m.vocabulary->bos(), torch::kLong);
@@ -294,6 +324,8 @@ std::vector<std::vector<std::int64_t>> Speaker::generate(std::span<const planner
     auto logits = m.net->decode(encoded, previous, &state).squeeze(1);  // B x V
     for (const int banned : {graph::Vocabulary::kUnk, graph::Vocabulary::kPad, m.vocabulary->bos()})
       logits.select(1, banned).fill_(-std::numeric_limits<float>::infinity());
+    if (step < options.min_length)
+      logits.select(1, graph::Vocabulary::kEos).fill_(-std::numeric_limits<float>::infinity());
     std::vector<std::int64_t> chosen(routes.size(), graph::Vocabulary::kEos);
     if (options.sample) {
       const auto rows = logits.contiguous();

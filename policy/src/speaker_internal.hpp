@@ -52,6 +52,9 @@ class CheckpointReader;
 void write_speaker(CheckpointWriter& writer, const Speaker& speaker);
 SpeakerConfig read_speaker_config(CheckpointReader& reader);
 SpeakerNet& speaker_net(Speaker& speaker);
+// A 64-bit hash (FNV-1a) of the speaker's config, vocabulary and parameter values: what a resumed
+// trainer compares to know its augmentation speaker is the same.
+std::uint64_t parameter_fingerprint(const Speaker& speaker);
 
 }  // namespace avln::policy::detail
 

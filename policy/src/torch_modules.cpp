@@ -75,7 +75,7 @@ torch::Tensor drop_visual_columns(const torch::Tensor& features, std::int64_t vi
 }
 
 torch::Tensor AttentionDecoderImpl::feature_drop(const torch::Tensor& features) {
-  return drop_visual_columns(features, visual_size, feature_dropout, is_training());
+  return drop_visual_columns(features, visual_size, feature_dropout, is_training() && !features_dropped);
 }
 
 DecoderStep AttentionDecoderImpl::forward(const torch::Tensor& action, const torch::Tensor& panorama,

@@ -72,11 +72,13 @@ struct AttentionDecoderImpl : torch::nn::Module {
   DecoderStep forward(const torch::Tensor& action, const torch::Tensor& panorama,
                       const torch::Tensor& candidates, const torch::Tensor& h_tilde, const torch::Tensor& c,
                       const torch::Tensor& ctx, const torch::Tensor& lang_mask);
-  // Dropout of the visual columns only (training mode).
+  // Dropout of the visual columns only (training mode, unless features_dropped).
   torch::Tensor feature_drop(const torch::Tensor& features);
 
   int visual_size;
   double feature_dropout;
+  bool features_dropped =
+      false;  // the rows come masked already: no feature dropout (EnvDrop's already_dropfeat)
   torch::nn::Sequential embedding{nullptr};
   torch::nn::Dropout drop{nullptr};
   torch::nn::LSTMCell lstm{nullptr};

@@ -11,7 +11,9 @@
 #include "checkpoint.hpp"
 #include "follower_internal.hpp"
 #include "losses.hpp"
+#include "speaker_internal.hpp"
 #include "training_progress.hpp"
+#include "view_encoding.hpp"
 
 namespace avln::policy {
 
@@ -122,6 +124,12 @@ FollowerTrainer::FollowerTrainer(Follower& follower, const graph::ScanSet& scans
     throw Error("", "observations",
                 "feature size " + std::to_string(observations.feature_size()) +
                     " differs from the follower's " + std::to_string(follower.config().feature_size));
+  if (const auto& bt = augment.speaker; bt.speaker) {
+    if (augment.episodes.empty() || !bt.observations || bt.max_words < 1)
+      throw Error("", "augmentation speaker", "needs routes, its observations and max_words >= 1");
+    check_back_translation(*bt.speaker, follower.config(), "augmentation speaker");
+    check_observations(scans, *bt.observations, augment.episodes, "augmentation set");
+  }
   state_ =
       std::make_unique<State>(follower, scans, observations, std::move(train), options, std::move(augment));
 }
@@ -139,10 +147,22 @@ IterationLosses FollowerTrainer::step() {
   auto& s = *state_;
   auto& net = detail::FollowerAccess::net(*s.follower);
   const auto saved = s.progress;
+  struct ClearBatchMask {
+    Follower& follower;
+    ~ClearBatchMask() { follower.set_batch_mask({}); }
+  } clear_mask{*s.follower};
   try {
-    const auto [batch, ml_weight] =
+    auto [batch, ml_weight, augmented] =
         detail::next_iteration_batch(s.progress, s.train, s.augment, s.options.batch, s.options.ml_weight);
     const detail::GeneratorStreamScope stream(s.progress.dropout_rng);
+    if (augmented && s.augment.speaker.speaker) {  // on the fly: one mask for the speaker and the follower
+      const auto drawn =
+          detail::environment_mask(static_cast<std::int64_t>(s.follower->config().observations.visual_size()),
+                                   s.follower->config().feature_dropout);
+      std::vector<float> mask(drawn.data_ptr<float>(), drawn.data_ptr<float>() + drawn.numel());
+      batch = back_translate(s.augment.speaker, *s.scans, batch, mask);
+      s.follower->set_batch_mask(std::move(mask));
+    }
     IterationLosses out;
     torch::Tensor loss = torch::zeros({});
     if (s.options.feedback != Feedback::sample) {
@@ -242,15 +262,21 @@ TrainingProgress augmented_progress(std::uint64_t seed, const Augmentation& augm
 IterationBatch next_iteration_batch(TrainingProgress& p, const std::vector<graph::Episode>& train,
                                     const Augmentation& augment, int size, double ml_weight) {
   if (p.augment && p.iteration % 2 == 1)
-    return {p.augment->next_batch(augment.episodes, size), augment.ml_weight};
-  return {p.next_batch(train, size), ml_weight};
+    return {p.augment->next_batch(augment.episodes, size), augment.ml_weight, true};
+  return {p.next_batch(train, size), ml_weight, false};
 }
 
 namespace {
 
 std::string augmentation_json(const Augmentation& a) {
   avln::detail::JsonWriter w;
-  w.raw("{").key("episodes").num(a.episodes.size()).raw(",").key("ml_weight").num(a.ml_weight).raw("}");
+  w.raw("{").key("episodes").num(a.episodes.size()).raw(",").key("ml_weight").num(a.ml_weight);
+  if (a.speaker.speaker) {
+    std::ostringstream hash;
+    hash << std::hex << parameter_fingerprint(*a.speaker.speaker);
+    w.raw(",").key("speaker").str(hash.str()).raw(",").key("max_words").num(a.speaker.max_words);
+  }
+  w.raw("}");
   return w.take();
 }
 

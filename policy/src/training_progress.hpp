@@ -64,11 +64,13 @@ std::uint64_t augment_seed(std::uint64_t seed);
 
 // What a trainer with an augmentation set (Augmentation) shares with the others: the progress it starts
 // from, the batch of each iteration (odd iterations draw from the augmentation set, with its imitation
-// weight) and the checkpoint entry "trainer/augment" that a resume compares.
+// weight) and the checkpoint entry "trainer/augment" that a resume compares (with a speaker, a hash of
+// its parameters too).
 TrainingProgress augmented_progress(std::uint64_t seed, const Augmentation& augment);
 struct IterationBatch {
   std::vector<graph::Episode> episodes;
   double ml_weight = 0;
+  bool augmented = false;  // drawn from the augmentation set
 };
 IterationBatch next_iteration_batch(TrainingProgress& progress, const std::vector<graph::Episode>& train,
                                     const Augmentation& augment, int size, double ml_weight);

@@ -47,11 +47,16 @@ torch::Tensor ViewEncoderImpl::forward(const torch::Tensor& rows, const torch::T
   return torch::cat({visual, rows.narrow(last, visual_size, rows.size(last) - visual_size)}, last);
 }
 
+torch::Tensor environment_mask(std::int64_t size, double p) {
+  if (p <= 0) return torch::ones({size});
+  return torch::bernoulli(torch::full({size}, 1.0 - p)).div_(1.0 - p);
+}
+
 std::map<std::string, torch::Tensor> environment_masks(const std::vector<std::string>& scans,
                                                        std::int64_t size, double p) {
   std::map<std::string, torch::Tensor> out;
   for (const auto& scan : scans)
-    if (!out.count(scan)) out.emplace(scan, torch::bernoulli(torch::full({size}, 1.0 - p)).div_(1.0 - p));
+    if (!out.count(scan)) out.emplace(scan, environment_mask(size, p));
   return out;
 }
 

@@ -2,6 +2,7 @@
 // vectors (ObservationSpec::view_encoding), and EnvDrop's environmental dropout over those columns.
 // Usage: ViewEncoder views(spec, instruction_vocabulary, 128);  auto rows = views(raw, word_embedding);
 //        auto masks = environment_masks(scans, visual_size, 0.4);  // one mask per building
+//        auto mask = environment_mask(visual_size, 0.4);              // one for a whole batch
 #pragma once
 
 #include <torch/torch.h>
@@ -35,6 +36,10 @@ struct ViewEncoderImpl : torch::nn::Module {
   std::size_t absent_count = 0;
 };
 TORCH_MODULE(ViewEncoder);
+
+// One environmental-dropout mask of `size` entries, each 0 with probability p and 1 / (1 - p)
+// otherwise, drawn from libtorch's global generator (all ones, nothing drawn, for p = 0).
+torch::Tensor environment_mask(std::int64_t size, double p);
 
 // Environmental dropout (EnvDrop): for each distinct scan of `scans`, in first-seen order, one mask of
 // `size` entries, each 0 with probability p and 1 / (1 - p) otherwise, drawn from libtorch's global

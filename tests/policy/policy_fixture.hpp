@@ -1,6 +1,6 @@
 // Shared pieces of the policy tests, built with the production code: a small synthetic world (written
 // to a folder of this process), its object observations from an ObservationSpec, the instruction
-// vocabulary and encoder, small followers, observations that can be broken mid-rollout; and the
+// vocabulary and encoder, small followers and speakers, observations that can be broken mid-rollout; and the
 // real-data counterparts for the few real tests.
 // Usage: const auto& w = avln::test::policy_world();  auto f = avln::test::small_follower(w);
 //        avln::planners::Navigator nav(w.scans, f, {}, w.features());
@@ -13,6 +13,7 @@
 #include <avln/policy/follower.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/observation_spec.hpp>
+#include <avln/policy/speaker.hpp>
 #include <avln/synthetic/synthetic_world.hpp>
 #include <memory>
 #include <string>
@@ -111,6 +112,17 @@ inline policy::FollowerConfig small_config(const PolicyData& d, int hidden = 32)
   c.word_embedding = 16;
   c.hidden = hidden;
   c.action_embedding = 8;
+  c.max_instruction_length = 40;
+  c.observations = d.spec;
+  return c;
+}
+
+inline policy::SpeakerConfig small_speaker_config(const PolicyData& d) {
+  policy::SpeakerConfig c;
+  c.vocabulary = d.vocabulary->tokens();
+  c.feature_size = d.features().feature_size();
+  c.word_embedding = 16;
+  c.hidden = 32;
   c.max_instruction_length = 40;
   c.observations = d.spec;
   return c;

@@ -16,17 +16,6 @@
 namespace avln::policy {
 namespace {
 
-SpeakerConfig small_speaker_config(const test::PolicyData& w) {
-  SpeakerConfig c;
-  c.vocabulary = w.vocabulary->tokens();
-  c.feature_size = w.features().feature_size();
-  c.word_embedding = 16;
-  c.hidden = 32;
-  c.max_instruction_length = 40;
-  c.observations = w.spec;
-  return c;
-}
-
 std::vector<planners::RouteObservation> routes_of(const test::PolicyData& w,
                                                   std::span<const graph::Episode> e) {
   std::vector<planners::RouteObservation> out;
@@ -80,7 +69,7 @@ TEST(RouteObservation, RefusesAStepToAViewpointThatIsNoCandidate) {
 
 TEST(Speaker, TeacherForcedLogProbabilityIsTheSumOfItsTokens) {
   const auto& w = test::policy_world();
-  Speaker s(small_speaker_config(w), 3);
+  Speaker s(test::small_speaker_config(w), 3);
   const auto episodes = test::episodes(w.train, 3);
   const auto routes = routes_of(w, episodes);
   std::vector<std::vector<std::int64_t>> tokens;
@@ -111,7 +100,7 @@ TEST(Speaker, TeacherForcedLogProbabilityIsTheSumOfItsTokens) {
 
 TEST(Speaker, GreedyDecodingIsDeterministicAndItsOwnBestScore) {
   const auto& w = test::policy_world();
-  Speaker s(small_speaker_config(w), 5);
+  Speaker s(test::small_speaker_config(w), 5);
   const auto routes = routes_of(w, test::episodes(w.train, 4));
   const auto a = s.generate(routes, {.max_length = 12});
   const auto b = s.generate(routes, {.max_length = 12});
@@ -145,7 +134,7 @@ TEST(Speaker, GreedyDecodingIsDeterministicAndItsOwnBestScore) {
 
 TEST(Speaker, SamplingDependsOnTheSeedAndTheKeyOnly) {
   const auto& w = test::policy_world();
-  Speaker s(small_speaker_config(w), 5);
+  Speaker s(test::small_speaker_config(w), 5);
   const auto episodes = test::episodes(w.train, 4);
   const auto routes = routes_of(w, episodes);
   const std::vector<std::string> keys{"a", "b", "c", "d"};
@@ -163,7 +152,7 @@ TEST(Speaker, SamplingDependsOnTheSeedAndTheKeyOnly) {
 
 TEST(SpeakerRouteScorer, GivesTheMeanTokenLogProbabilityOfEachPath) {
   const auto& w = test::policy_world();
-  Speaker s(small_speaker_config(w), 2);
+  Speaker s(test::small_speaker_config(w), 2);
   const auto& episode = w.train.front();
   const auto& scan = w.scans.scan(episode.scan);
   std::vector<graph::VertexId> reference;
@@ -190,7 +179,7 @@ TEST(SpeakerTrainer, LowersTheLossAndResumesBitExactly) {
   const auto& w = test::policy_world();
   const auto train = test::episodes(w.train, 12);
   const auto dir = test::temp_dir("speaker_resume");
-  Speaker a(small_speaker_config(w), 1);
+  Speaker a(test::small_speaker_config(w), 1);
   const double before = speaker_loss(a, w.scans, w.features(), train, 8);
   {
     SpeakerTrainer t(a, w.scans, w.features(), train, train_options());
@@ -198,13 +187,13 @@ TEST(SpeakerTrainer, LowersTheLossAndResumesBitExactly) {
   }
   EXPECT_LT(speaker_loss(a, w.scans, w.features(), train, 8), before);
   EXPECT_FALSE(a.training());
-  Speaker b(small_speaker_config(w), 1);
+  Speaker b(test::small_speaker_config(w), 1);
   {
     SpeakerTrainer t(b, w.scans, w.features(), train, train_options());
     for (int i = 0; i < 2; ++i) t.step();
     t.save_checkpoint(dir / "checkpoint.pt");
   }
-  Speaker c(small_speaker_config(w), 77);
+  Speaker c(test::small_speaker_config(w), 77);
   SpeakerTrainer t(c, w.scans, w.features(), train, train_options());
   t.load_checkpoint(dir / "checkpoint.pt");
   EXPECT_EQ(t.iteration(), 2);
@@ -221,7 +210,7 @@ TEST(SpeakerTrainer, LowersTheLossAndResumesBitExactly) {
 TEST(SpeakerTrainer, BleuOfTheReferencesThemselves) {
   // speak_paths groups the episodes by path and keeps every instruction of a path as a reference.
   const auto& w = test::policy_world();
-  Speaker s(small_speaker_config(w), 1);
+  Speaker s(test::small_speaker_config(w), 1);
   const auto spoken = speak_paths(s, w.scans, w.features(), w.val, 4);
   std::size_t references = 0;
   for (const auto& r : spoken.references) references += r.size();
@@ -238,7 +227,7 @@ TEST(SpeakerTrainer, BleuOfTheReferencesThemselves) {
 TEST(SpeakerCheckpoint, RoundTripsAndRefusesOtherKinds) {
   const auto& w = test::policy_world();
   const auto dir = test::temp_dir("speaker_checkpoint");
-  Speaker s(small_speaker_config(w), 1);
+  Speaker s(test::small_speaker_config(w), 1);
   s.save(dir / "speaker.pt");
   auto t = Speaker::load(dir / "speaker.pt");
   EXPECT_EQ(t.config(), s.config());
@@ -257,7 +246,7 @@ TEST(SpeakerCheckpoint, RoundTripsAndRefusesOtherKinds) {
 
 TEST(SpeakerTrainer, RefusesEpisodesWithoutInstructionsOrObservationsOfAnotherSize) {
   const auto& w = test::policy_world();
-  Speaker s(small_speaker_config(w), 1);
+  Speaker s(test::small_speaker_config(w), 1);
   auto train = test::episodes(w.train, 2);
   train[1].instruction.clear();
   EXPECT_THROW(SpeakerTrainer(s, w.scans, w.features(), train, train_options()), Error);

@@ -1,8 +1,10 @@
 // Training: imitation reduces the loss, A2C runs, resume is bit-exact, bad checkpoints, an exception
-// mid-step, options JSON (seeds above 2^63, enum names, the default learning rate).
+// mid-step, options JSON (seeds above 2^63, enum names, the default learning rate), augmentation offline
+// and on the fly (back-translation under a shared mask).
 #include <gtest/gtest.h>
 
 #include <avln/graph/io.hpp>
+#include <avln/policy/back_translation.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>
@@ -283,6 +285,98 @@ TEST(TrainerAugmentation, AlternatesBatchesAndResumesBitExactly) {
   other.episodes.pop_back();
   FollowerTrainer o(resumed, w.scans, w.features(), train, options(), other);
   EXPECT_THROW(o.load_checkpoint(dir / "checkpoint.pt"), Error);
+}
+
+// On-the-fly back-translation: routes whose instructions are ignored.
+std::vector<graph::Episode> routes_without_instructions(const test::PolicyData& w) {
+  auto routes = test::episodes(w.train, 6, 9);
+  for (auto& e : routes) e.instruction.clear();
+  return routes;
+}
+
+// Without feature dropout the mask is all ones: training on the fly is training offline on the
+// speaker's instructions (the same batches, the same dropout stream).
+TEST(TrainerAugmentation, OnTheFlyWithoutFeatureDropoutEqualsOfflineOnTheSpeakersWords) {
+  const auto& w = test::policy_world();
+  const auto train = test::episodes(w.train, 8);
+  const auto routes = routes_without_instructions(w);
+  auto c = test::small_config(w);
+  c.feature_dropout = 0;
+  Speaker speaker(test::small_speaker_config(w), 2);
+  const BackTranslation bt{.speaker = &speaker, .observations = &w.features()};
+  const std::vector<float> ones(w.spec.visual_size(), 1.0f);
+  const Augmentation offline{back_translate(bt, w.scans, routes, ones), 0.6};
+  const auto dir = test::temp_dir("trainer_on_the_fly_ones");
+  Follower a(c, test::encoder(w), 1), b(c, test::encoder(w), 1);
+  FollowerTrainer on(a, w.scans, w.features(), train, options(), {routes, 0.6, bt});
+  FollowerTrainer off(b, w.scans, w.features(), train, options(), offline);
+  for (int i = 0; i < 4; ++i) {
+    on.step();
+    off.step();
+  }
+  a.save(dir / "a.pt");
+  b.save(dir / "b.pt");
+  EXPECT_EQ(graph::read_text_file(dir / "a.pt"), graph::read_text_file(dir / "b.pt"));
+}
+
+TEST(TrainerAugmentation, OnTheFlyDiffersFromOfflineAndIsDeterministicPerSeed) {
+  const auto& w = test::policy_world();
+  const auto train = test::episodes(w.train, 8);
+  const auto routes = test::episodes(w.train, 6, 9);
+  Speaker speaker(test::small_speaker_config(w), 2);
+  const Augmentation on_the_fly{routes, 0.6, {.speaker = &speaker, .observations = &w.features()}};
+  const auto dir = test::temp_dir("trainer_on_the_fly");
+  const auto trained = [&](const Augmentation& augment, std::uint64_t seed, const std::string& name) {
+    auto f = test::small_follower(w);
+    auto o = options(Feedback::mix);
+    o.seed = seed;
+    FollowerTrainer t(f, w.scans, w.features(), train, o, augment);
+    for (int i = 0; i < 4; ++i) t.step();
+    f.save(dir / name);
+    return graph::read_text_file(dir / name);
+  };
+  const auto first = trained(on_the_fly, 3, "a.pt");
+  EXPECT_EQ(first, trained(on_the_fly, 3, "b.pt"));
+  EXPECT_NE(first, trained(on_the_fly, 4, "c.pt"));
+  EXPECT_NE(first, trained({routes, 0.6}, 3, "d.pt"));
+}
+
+TEST(TrainerAugmentation, OnTheFlyResumesBitExactlyAndChecksItsSpeaker) {
+  const auto& w = test::policy_world();
+  const auto train = test::episodes(w.train, 8);
+  const auto routes = routes_without_instructions(w);
+  Speaker speaker(test::small_speaker_config(w), 2), other(test::small_speaker_config(w), 3);
+  const Augmentation augment{routes, 0.6, {.speaker = &speaker, .observations = &w.features()}};
+  const auto dir = test::temp_dir("trainer_on_the_fly_resume");
+  auto f = test::small_follower(w);
+  FollowerTrainer t(f, w.scans, w.features(), train, options(Feedback::mix), augment);
+  for (int i = 0; i < 3; ++i) t.step();
+  t.save_checkpoint(dir / "checkpoint.pt");
+  for (int i = 0; i < 4; ++i) t.step();
+  auto resumed = test::small_follower(w, 42);
+  FollowerTrainer r(resumed, w.scans, w.features(), train, options(Feedback::mix), augment);
+  r.load_checkpoint(dir / "checkpoint.pt");
+  for (int i = 0; i < 4; ++i) r.step();
+  f.save(dir / "f.pt");
+  resumed.save(dir / "r.pt");
+  EXPECT_EQ(graph::read_text_file(dir / "f.pt"), graph::read_text_file(dir / "r.pt"));
+  // Another speaker, or the same routes offline, are another augmentation.
+  Augmentation changed = augment;
+  changed.speaker.speaker = &other;
+  FollowerTrainer o(resumed, w.scans, w.features(), train, options(Feedback::mix), changed);
+  EXPECT_THROW(o.load_checkpoint(dir / "checkpoint.pt"), Error);
+  FollowerTrainer p(resumed, w.scans, w.features(), train, options(Feedback::mix), {routes, 0.6});
+  EXPECT_THROW(p.load_checkpoint(dir / "checkpoint.pt"), Error);
+  // A speaker without observations, or of another vocabulary, is refused at construction.
+  Augmentation blind = augment;
+  blind.speaker.observations = nullptr;
+  EXPECT_THROW(FollowerTrainer(resumed, w.scans, w.features(), train, options(), blind), Error);
+  auto words = test::small_speaker_config(w);
+  std::swap(words.vocabulary[3], words.vocabulary[4]);
+  Speaker foreign(words, 1);
+  Augmentation mismatch = augment;
+  mismatch.speaker.speaker = &foreign;
+  EXPECT_THROW(FollowerTrainer(resumed, w.scans, w.features(), train, options(), mismatch), Error);
 }
 
 }  // namespace

@@ -68,6 +68,13 @@ class Follower final : public planners::Scorer {
   bool training() const noexcept;
   std::size_t parameter_count() const;
 
+  // The environmental-dropout mask of an on-the-fly back-translated batch (EnvDrop's): while set (one
+  // factor per visual column), the batches begun in training mode multiply the visual columns of every
+  // panorama and candidate row by it, instead of feature dropout and the per-building masks of
+  // environment_dropout. Evaluation mode ignores it. An empty mask clears it. Throws policy::Error for
+  // another size than the visual columns.
+  void set_batch_mask(std::vector<float> mask);
+
   bool needs_features() const override { return true; }
   // Throws policy::Error("", "instr_id <id>", ...) for an instruction that encodes to fewer than 3
   // tokens or ids out of range.

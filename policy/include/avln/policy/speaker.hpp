@@ -51,6 +51,11 @@ struct GenerateOptions {
   bool sample = false;     // false: argmax at every word; true: a sample of the softmax
   std::uint64_t seed = 0;  // sampling: route i draws from a stream of (seed, keys[i])
   int max_length = 0;      // words per instruction; 0: max_instruction_length - 2
+  int min_length = 0;      // words before <EOS> may end the instruction (back-translation: 1)
+  // Empty, or one factor per visual column (the columns before the angle feature): every panorama
+  // and action row of the routes is multiplied by it first (the environmental-dropout mask of an
+  // on-the-fly back-translated batch, policy/back_translation.hpp).
+  std::vector<float> visual_mask = {};
 };
 
 class Speaker {
@@ -80,7 +85,8 @@ class Speaker {
   std::vector<std::vector<double>> token_log_probs(std::span<const planners::RouteObservation> routes,
                                                    std::span<const std::vector<std::int64_t>> tokens);
   // One instruction per route: word ids without <BOS> and <EOS>. <UNK>, <PAD> and <BOS> are never
-  // emitted; generation stops at <EOS> or max_length words. Sampling uses keys[i] (say, instr_id) so
+  // emitted; generation stops at <EOS> or max_length words. Throws policy::Error for a visual_mask of
+  // another size than the visual columns. Sampling uses keys[i] (say, instr_id) so
   // that a route's instruction does not depend on its batch (keys may be empty for argmax).
   std::vector<std::vector<std::int64_t>> generate(std::span<const planners::RouteObservation> routes,
                                                   const GenerateOptions& options,

@@ -27,6 +27,7 @@
 #include <avln/graph/enum_names.hpp>
 #include <avln/graph/scan_set.hpp>
 #include <avln/planners/observation_source.hpp>
+#include <avln/policy/back_translation.hpp>
 #include <avln/policy/follower.hpp>
 #include <cstdint>
 #include <filesystem>
@@ -125,15 +126,21 @@ void check_observations(const graph::ScanSet& scans, const planners::Observation
 // training set (even iterations) and a batch of these episodes (odd iterations), each with its own
 // shuffled order; in mix feedback the augmented batches weigh imitation by ml_weight (EnvDrop 0.6,
 // the ground-truth batches keep TrainOptions::ml_weight, 0.2).
+// With a speaker (on the fly, FollowerTrainer only): the episodes' instructions are ignored; each
+// augmented batch draws one environmental-dropout mask (p = the follower's feature_dropout, from the
+// trainer's dropout stream), the speaker writes the batch's instructions under it (back_translate) and
+// the follower's rollouts of that iteration see the same mask instead of feature dropout.
 struct Augmentation {
   std::vector<graph::Episode> episodes;
   double ml_weight = 0.6;
+  BackTranslation speaker = {};
 };
 
 class FollowerTrainer final : public NavigationTrainer {
  public:
   // The referenced objects must outlive the trainer. Throws policy::Error for an empty training set,
-  // an episode without a goal (in either set), or observations whose size differs from the follower's.
+  // an episode without a goal (in either set), observations whose size differs from the follower's,
+  // or an augmentation speaker without routes or observations, or that check_back_translation refuses.
   FollowerTrainer(Follower& follower, const graph::ScanSet& scans,
                   const planners::ObservationSource& observations, std::vector<graph::Episode> train,
                   TrainOptions options, Augmentation augment = {});
@@ -158,7 +165,8 @@ class FollowerTrainer final : public NavigationTrainer {
   // Everything needed to continue bit-exactly, written atomically (temporary file + rename).
   void save_checkpoint(const std::filesystem::path& file) const override;
   // Restores a checkpoint of this trainer's model and options. Throws policy::Error naming the file
-  // for a corrupt file, a model of another size or vocabulary, or other training options.
+  // for a corrupt file, a model of another size or vocabulary, other training options, or another
+  // augmentation (its speaker compared by a hash of its parameters).
   void load_checkpoint(const std::filesystem::path& file) override;
   void save_model(const std::filesystem::path& file) const override;
   std::vector<graph::EpisodeResult> validate(std::span<const graph::Episode> episodes,
