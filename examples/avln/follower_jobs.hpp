@@ -17,6 +17,7 @@ struct TrainCliOptions {
   std::string init;  // a follower checkpoint to start from (its sizes, vocabulary and observations)
   std::vector<std::string> augment;  // back-translated R2R files, alternated with --train batches
   double augment_ml_weight = 0.6;
+  std::string augment_speaker;  // a speaker checkpoint: --augment's instructions written on the fly
   long long iters = 2000;
   int batch = 16;
   std::uint64_t seed = 1;

@@ -7,6 +7,7 @@
 #include <avln/graph/data/dataset.hpp>
 #include <avln/graph/data/tokenizer.hpp>
 #include <avln/policy/active_trainer.hpp>
+#include <avln/policy/back_translation.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/observation_spec.hpp>
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "commands.hpp"
@@ -48,6 +50,7 @@ std::string identity(const TrainCliOptions& o, const policy::FollowerConfig& c,
     w.key("augment");
     json_list(w, o.augment);
     w.raw(", ").key("augment_ml_weight").num(o.augment_ml_weight).raw(", ");
+    if (!o.augment_speaker.empty()) w.key("augment_speaker").str(o.augment_speaker).raw(", ");
   }
   w.key("options").raw(t.to_json()).raw(", ").key("vocabulary_size").num(c.vocabulary.size()).raw("}\n");
   return w.take();
@@ -150,10 +153,37 @@ void check_augmentation_words(const graph::Vocabulary& vocabulary, const Trainin
   }
 }
 
+// The speaker of `avln train follower --augment-speaker` with its observations over the run's scans
+// (the follower's own when the specs agree).
+struct AugmentSpeaker {
+  policy::Speaker speaker;
+  policy::BuiltObservations own;  // empty when the follower's observations serve
+  const planners::ObservationSource* observations = nullptr;
+};
+
+AugmentSpeaker augment_speaker(policy::Speaker speaker, const std::string& file,
+                               const policy::FollowerConfig& follower,
+                               const policy::BuiltObservations& follower_observations,
+                               const std::filesystem::path& data, const graph::ScanSet& scans) {
+  policy::check_back_translation(speaker, follower, file);
+  AugmentSpeaker out{std::move(speaker), {}, follower_observations.features.get()};
+  if (!(out.speaker.config().observations == follower.observations)) {
+    out.own = policy::build_observations(out.speaker.config().observations, data / "BBox", scans);
+    out.observations = out.own.features.get();
+  }
+  if (out.observations->feature_size() != out.speaker.config().feature_size)
+    throw policy::Error(file, "observations", "feature size differs from the checkpoint's");
+  return out;
+}
+
 }  // namespace
 
 void train_follower(const TrainCliOptions& o) {
+  if (!o.augment_speaker.empty() && o.augment.empty())
+    throw policy::Error("", "--augment-speaker", "needs --augment (the routes it writes instructions for)");
   policy::configure_process_runtime(o.threads);
+  std::optional<policy::Speaker> speaker;
+  if (!o.augment_speaker.empty()) speaker = policy::Speaker::load(o.augment_speaker);
   const std::filesystem::path data = o.data;
   TrainingData d(data, o.train, o.val, o.variant, o.augment);
   policy::FollowerConfig config;
@@ -188,28 +218,36 @@ void train_follower(const TrainCliOptions& o) {
   t.learning_rate = o.lr;
   t.max_steps = o.max_steps;
 
-  check_augmentation_words(*vocabulary, d, o.augment);
+  std::optional<AugmentSpeaker> on_the_fly;
+  if (speaker)
+    on_the_fly.emplace(
+        augment_speaker(std::move(*speaker), o.augment_speaker, config, observations, data, d.scans));
+  else
+    check_augmentation_words(*vocabulary, d, o.augment);
   const auto encode = policy::vocabulary_encoder(vocabulary, config.max_instruction_length);
   policy::Follower follower =
       o.init.empty() ? policy::Follower(config, encode, o.seed) : policy::Follower::load(o.init, encode);
   const std::size_t train_count = d.train_episodes.size();
   if (!o.augment.empty() && d.augment_episodes.empty())
     throw policy::Error(o.augment.front(), "--augment", "no episodes in the augmentation files");
+  policy::Augmentation augmentation{.episodes = d.augment_episodes, .ml_weight = o.augment_ml_weight};
+  if (on_the_fly)
+    augmentation.speaker = {.speaker = &on_the_fly->speaker, .observations = on_the_fly->observations};
   policy::FollowerTrainer trainer(follower, d.scans, *observations.features, d.train_episodes, t,
-                                  {.episodes = d.augment_episodes, .ml_weight = o.augment_ml_weight});
+                                  std::move(augmentation));
   d.check_validation(*observations.features, o.val);
   if (!o.quiet)
     std::printf(
         "follower: %zu parameters, vocabulary %zu, features %d (%zu object words as %s + %d angle + %d "
         "graph), "
-        "%zu training episodes%s, %d thread(s)\n",
+        "%zu training episodes%s%s, %d thread(s)\n",
         follower.parameter_count(), vocabulary->size(), config.feature_size, observations.objects->dim(),
         std::string(enum_name(config.observations.view_encoding)).c_str(), config.angle_size,
         config.observations.graph_size(), train_count,
         d.augment_episodes.empty()
             ? ""
             : (" (+ " + std::to_string(d.augment_episodes.size()) + " augmented)").c_str(),
-        o.threads);
+        on_the_fly ? (", instructions written on the fly by " + o.augment_speaker).c_str() : "", o.threads);
   const auto summary = policy::run_training(trainer, d.validation, d.validator(),
                                             {.dir = o.out,
                                              .iterations = o.iters,
@@ -388,6 +426,10 @@ void add_train_command(CLI::App& app) {
                 "back-translated R2R-format files (avln speak): their batches alternate with --train's");
   f->add_option("--augment-ml-weight", o->augment_ml_weight,
                 "imitation weight of the augmented batches in mix feedback (EnvDrop 0.6)");
+  f->add_option(
+      "--augment-speaker", o->augment_speaker,
+      "speaker checkpoint: back-translate --augment's routes on the fly, each augmented batch under "
+      "one environmental-dropout mask shared with the follower (EnvDrop's recipe)");
   f->add_option("--val", o->val, "R2R-format validation files (the first picks the best checkpoint)");
   f->add_option("--out", o->out, "run folder")->required();
   f->add_option("--iters", o->iters, "total iterations")->check(CLI::PositiveNumber);

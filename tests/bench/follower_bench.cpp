@@ -1,8 +1,8 @@
 // Follower speed on the embedded synthetic world: training iterations per second (teacher forcing,
-// and the IL + A2C mixture) and inference episodes per second, on 1 libtorch thread; the active
-// agent's imitation iteration beside them. The PyTorch peers are tests/bench/python/
-// follower_reference.py and active_reference.py (same model sizes and batch).
-// Usage: build/tests/bench/follower_bench [--benchmark_filter=Train]
+// and the IL + A2C mixture; with augmentation offline and on the fly) and inference episodes per second, on 1
+// libtorch thread; the active agent's imitation iteration beside them. The PyTorch peers are
+// tests/bench/python/ follower_reference.py and active_reference.py (same model sizes and batch). Usage:
+// build/tests/bench/follower_bench [--benchmark_filter=Train]
 #include <benchmark/benchmark.h>
 
 #include <avln/graph/data/dataset.hpp>
@@ -13,6 +13,7 @@
 #include <avln/policy/active_trainer.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/runtime.hpp>
+#include <avln/policy/speaker.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>
 #include <avln/synthetic/synthetic_world.hpp>
@@ -94,6 +95,32 @@ void train_bench(benchmark::State& state, policy::Feedback feedback) {
 
 void BM_TrainTeacher(benchmark::State& state) { train_bench(state, policy::Feedback::teacher); }
 void BM_TrainMix(benchmark::State& state) { train_bench(state, policy::Feedback::mix); }
+
+// Teacher forcing with augmentation (the training set again as the augmented routes), offline (their
+// own instructions) or written on the fly by an untrained default-size speaker (hidden 256), which
+// rarely stops before the 120-word cap: every other iteration pays one masked greedy generation.
+void augment_bench(benchmark::State& state, bool on_the_fly) {
+  policy::configure_process_runtime(1);
+  const auto& w = world();
+  auto f = w.follower();
+  policy::SpeakerConfig c;
+  c.vocabulary = w.vocabulary->tokens();
+  c.feature_size = w.features.feature_size();
+  c.observations.hash_dims = kVisual;
+  policy::Speaker speaker(c, 1);
+  policy::Augmentation augment{.episodes = w.train->episodes()};
+  if (on_the_fly) augment.speaker = {.speaker = &speaker, .observations = &w.features};
+  policy::FollowerTrainer t(f, *w.scans, w.features, w.train->episodes(),
+                            {.batch = kBatch, .feedback = policy::Feedback::teacher, .learning_rate = 1e-4},
+                            augment);
+  t.step();  // warm-up
+  for (auto _ : state) benchmark::DoNotOptimize(t.step());
+  state.counters["it/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_TrainAugmentedOffline(benchmark::State& state) { augment_bench(state, false); }
+void BM_TrainAugmentedOnTheFly(benchmark::State& state) { augment_bench(state, true); }
 
 // Evaluation-mode rollouts of 64 episodes along the teacher's route (an untrained argmax policy would
 // stop or wander at random lengths; the model's work per step is the same).
@@ -199,6 +226,8 @@ BENCHMARK(BM_TrainTeacher)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_TrainActiveTeacher)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_TrainActiveSampled)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_TrainMix)->Unit(benchmark::kMillisecond)->MinTime(5);
+BENCHMARK(BM_TrainAugmentedOffline)->Unit(benchmark::kMillisecond)->MinTime(5);
+BENCHMARK(BM_TrainAugmentedOnTheFly)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_Inference)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_BeamSearch)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK(BM_BeamSearchActive)->Arg(4)->Unit(benchmark::kMillisecond)->MinTime(5);

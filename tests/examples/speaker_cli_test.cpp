@@ -1,6 +1,7 @@
-// `avln train speaker`, `avln speaker bleu`, `avln speak` and `avln train follower --augment` on the small
-// synthetic world: a run, its BLEU, spoken routes that load and train, and the refusals (checkpoints of
-// the other kind, unknown viewpoints, routes that are not shortest paths, existing outputs).
+// `avln train speaker`, `avln speaker bleu`, `avln speak` and `avln train follower --augment
+// [--augment-speaker]` on the small synthetic world: a run, its BLEU, spoken routes that load and train,
+// on-the-fly back-translation with its resume, and the refusals (checkpoints of the other kind, speakers
+// of another vocabulary, unknown viewpoints, routes that are not shortest paths, existing outputs).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -102,6 +103,44 @@ TEST(SpeakerCli, SpeaksRoutesThatLoadAndTrainAFollower) {
   auto resume = with_option(small_follower_args(out / "augmented", "1"), "--iters", "4");
   resume.push_back("--resume");
   EXPECT_EQ(run_cli(resume).exit_code, 1);
+}
+
+TEST(SpeakerCli, TrainsAFollowerWithOnTheFlyBackTranslation) {
+  const auto w = small_world();
+  const auto out = temp_dir("speaker_cli_on_the_fly");
+  const auto speaker = (small_speaker_run() / "best.pt").string();
+  const auto routes = (w / "R2R" / "R2R_val_seen.json").string();  // its instructions are ignored
+  const auto train = [&](const std::string& run, const std::string& iters, std::vector<std::string> extra) {
+    auto args = with_option(small_follower_args(out / run, "1"), "--iters", iters);
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_cli(args);
+  };
+  const auto t = train("run", "3", {"--augment", routes, "--augment-speaker", speaker});
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("instructions written on the fly by " + speaker), std::string::npos) << t.out;
+  EXPECT_NE(graph::read_text_file(out / "run" / "run.json").find("\"augment_speaker\": \"" + speaker + "\""),
+            std::string::npos);
+  const auto resumed = train("run", "4", {"--augment", routes, "--augment-speaker", speaker, "--resume"});
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  // Resuming offline, or with another speaker file, is refused.
+  const auto fewer = out / "fewer_words";  // a speaker of another vocabulary
+  ASSERT_EQ(run_cli(with_option(small_speaker_args(fewer, "1", "1"), "--min-count", "3")).exit_code, 0);
+  const auto other = (fewer / "best.pt").string();
+  EXPECT_EQ(train("run", "5", {"--augment", routes, "--resume"}).exit_code, 1);
+  EXPECT_EQ(train("run", "5", {"--augment", routes, "--augment-speaker", other, "--resume"}).exit_code, 1);
+  // One-line errors naming the file and the item; nothing written.
+  const auto refused = [&](std::vector<std::string> extra, const std::string& message) {
+    const auto r = train("refused", "2", extra);
+    EXPECT_EQ(r.exit_code, 1) << message;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out / "refused")) << message;
+  };
+  refused({"--augment-speaker", speaker}, "--augment-speaker: needs --augment");
+  refused({"--augment", routes, "--augment-speaker", small_follower_checkpoint().string()},
+          small_follower_checkpoint().string() + ": avln/kind: ");
+  refused({"--augment", routes, "--augment-speaker", other},
+          other + ": vocabulary: the speaker's vocabulary");
 }
 
 TEST(SpeakerCli, RefusesBadRoutesAndCheckpointsOfTheOtherKind) {
