@@ -160,7 +160,8 @@ void bind_graph(py::module_& m) {
 
   py::enum_<graph::Distances>(m, "Distances")
       .value("all", graph::Distances::all)
-      .value("on_demand", graph::Distances::on_demand);
+      .value("on_demand", graph::Distances::on_demand)
+      .value("all_and_trees", graph::Distances::all_and_trees);
   py::class_<graph::ScanSet>(m, "ScanSet", "The scans of a connectivity folder with their shortest paths.")
       .def_static("load", &graph::ScanSet::load, py::arg("directory"),
                   py::arg("scans") = std::vector<std::string>{}, py::arg("threads") = 0u,

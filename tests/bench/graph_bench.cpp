@@ -34,8 +34,18 @@ void BM_AllPairsDistances90Scans(benchmark::State& state) {
 }
 BENCHMARK(BM_AllPairsDistances90Scans)->Unit(benchmark::kMillisecond);
 
-// Distances and next hops: the first next_hop call builds the trees (networkx _path: 4.16 s).
+// Distances and next hops in one run per source (networkx all_pairs_dijkstra_path: 4.16 s).
 void BM_AllPairs90Scans(benchmark::State& state) {
+  const auto scans = load_all();
+  for (auto _ : state) {
+    for (const auto& scan : scans)
+      benchmark::DoNotOptimize(avln::graph::ShortestPaths(scan, avln::graph::Distances::all_and_trees));
+  }
+}
+BENCHMARK(BM_AllPairs90Scans)->Unit(benchmark::kMillisecond);
+
+// Distances in the constructor, then the trees on the first next_hop call: a second run per source.
+void BM_AllPairsTreesOnFirstUse90Scans(benchmark::State& state) {
   const auto scans = load_all();
   for (auto _ : state) {
     for (const auto& scan : scans) {
@@ -44,7 +54,7 @@ void BM_AllPairs90Scans(benchmark::State& state) {
     }
   }
 }
-BENCHMARK(BM_AllPairs90Scans)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AllPairsTreesOnFirstUse90Scans)->Unit(benchmark::kMillisecond);
 
 void BM_ScanSetLoadWithPaths(benchmark::State& state) {
   for (auto _ : state)

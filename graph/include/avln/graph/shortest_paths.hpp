@@ -8,9 +8,10 @@
 // Cost: a row of distances (one Dijkstra run from its source) is computed when first read, unless
 // `Distances::all` (the default) computes every row in the constructor; the shortest-path trees behind
 // next_hop, predecessor and path are computed for all sources on the first call of one of them (the
-// same Dijkstra runs again, so the trees agree with the distances). Consumers such as the evaluator,
-// which reads the rows of a few sources only, construct with `Distances::on_demand`. Either way every
-// value is that of the same source-rooted run.
+// same Dijkstra runs again, so the trees agree with the distances), or with the distances in the
+// constructor under `Distances::all_and_trees`. Consumers such as the evaluator, which reads the rows
+// of a few sources only, construct with `Distances::on_demand`. Either way every value is that of the
+// same source-rooted run (graph/src/dijkstra.hpp: networkx's order).
 // Lifetime: keeps a pointer to the scan, which must outlive it (constructing from a temporary does not
 // compile). Immutable once built: its const members may be called from any number of threads.
 #pragma once
@@ -28,8 +29,10 @@ namespace avln::graph {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// When ShortestPaths computes its rows of distances: all in the constructor, or each on first use.
-enum class Distances { all, on_demand };
+// When ShortestPaths computes its rows of distances: all in the constructor, or each on first use; or
+// all in the constructor together with the shortest-path trees, in one run per source (for consumers
+// of next hops and paths, which would otherwise pay a second run per source on their first call).
+enum class Distances { all, on_demand, all_and_trees };
 
 class ShortestPaths {
  public:
@@ -57,8 +60,8 @@ class ShortestPaths {
   // The shortest-path trees rooted at every source, n x n like the distances.
   struct Trees {
     std::once_flag built;
-    std::vector<VertexId> next;  // first hop of the tree rooted at the source
-    std::vector<VertexId> pred;  // predecessor in the tree rooted at the source
+    std::unique_ptr<VertexId[]> next;  // first hop of the tree rooted at the source
+    std::unique_ptr<VertexId[]> pred;  // predecessor in the tree rooted at the source
   };
   std::size_t index(VertexId from, VertexId to) const;
   // The distance row of an in-range source, computed on its first use (thread-safe).
@@ -68,6 +71,8 @@ class ShortestPaths {
   }
   void compute_row(VertexId from) const;
   const Trees& trees() const;  // builds them on the first call (thread-safe)
+  // Runs every source into the trees, and into the distance table too when `fill_distances`.
+  void build_trees(bool fill_distances) const;
 
   const Scan* scan_;
   std::size_t n_;
