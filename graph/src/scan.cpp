@@ -15,29 +15,101 @@ double r2r_edge_length(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 namespace {
 
-struct RawViewpoint {
-  std::string id;
-  double pose[16];
-  bool included = false;
-  float height = 0;
-  std::vector<std::uint8_t> unobstructed;
+// A connectivity document read into flat arrays in viewpoint order, every value checked.
+struct ConnectivityFile {
+  std::vector<std::string> ids;
+  std::vector<std::uint8_t> included;
+  std::vector<Eigen::Vector3d> positions;  // pose[3], pose[7], pose[11]
+  std::vector<float> heights;
+  std::vector<std::uint8_t> unobstructed;   // n x n: row u is viewpoint u's `unobstructed`
+  std::vector<VertexId> open;               // the true entries of the rows, row by row, ascending
+  std::vector<std::uint32_t> open_offsets;  // row u's are open[open_offsets[u] .. open_offsets[u + 1])
 };
 
-std::vector<std::uint8_t> bool_array(simdjson::dom::element e, std::size_t expected, const std::string& file,
-                                     const std::string& item) {
-  auto arr = detail::array(e, file, item);
-  if (arr.size() != expected)
-    detail::fail(file, item,
-                 fmt::format("has {} entries, expected {} (one per viewpoint)", arr.size(), expected));
-  std::vector<std::uint8_t> out;
-  out.reserve(expected);
-  for (auto value : arr) {
+// Error items are built only when an error is thrown.
+std::string viewpoint_item(const std::string& id) { return "viewpoint " + id; }
+
+// Checks that `e` is an array of n booleans (`field` of viewpoint `id`); writes them to `row` and
+// appends the indices of the true ones to `open` unless those are null.
+void read_flags(simdjson::dom::element e, std::size_t n, std::uint8_t* row, std::vector<VertexId>* open,
+                const std::string& source, const std::string& id, const char* field) {
+  simdjson::dom::array flags;
+  if (e.get(flags))
+    detail::fail(source, fmt::format("{}: {}", viewpoint_item(id), field), "expected a JSON array");
+  if (flags.size() != n)
+    detail::fail(source, fmt::format("{}: {}", viewpoint_item(id), field),
+                 fmt::format("has {} entries, expected {} (one per viewpoint)", flags.size(), n));
+  VertexId k = 0;
+  for (auto value : flags) {
     bool flag = false;
     if (value.get(flag))
-      detail::fail(file, fmt::format("{}[{}]", item, out.size()), "expected true or false");
-    out.push_back(flag ? 1 : 0);
+      detail::fail(source, fmt::format("{}: {}[{}]", viewpoint_item(id), field, k), "expected true or false");
+    if (row) row[k] = flag ? 1 : 0;
+    if (open && flag) open->push_back(k);
+    ++k;
   }
+}
+
+simdjson::dom::element field(simdjson::dom::object obj, std::string_view key, const std::string& source,
+                             const std::string& id) {
+  simdjson::dom::element out;
+  if (obj.at_key(key).get(out)) detail::field(obj, key, source, viewpoint_item(id));  // throws
   return out;
+}
+
+ConnectivityFile read_connectivity(simdjson::dom::element root, const std::string& source) {
+  auto entries = detail::array(root, source, "top level");
+  const std::size_t n = entries.size();
+  ConnectivityFile file;
+  file.ids.reserve(n);
+  file.included.reserve(n);
+  file.positions.reserve(n);
+  file.heights.reserve(n);
+  file.unobstructed.resize(n * n);
+  file.open_offsets.reserve(n + 1);
+  file.open_offsets.push_back(0);
+  for (auto entry : entries) {
+    const std::size_t i = file.ids.size();
+    simdjson::dom::object obj;
+    if (entry.get(obj)) detail::object(entry, source, fmt::format("viewpoint #{}", i));  // throws
+    std::string_view id_text;
+    if (obj.at_key("image_id").get(id_text)) {
+      const std::string where = fmt::format("viewpoint #{}", i);
+      detail::string(detail::field(obj, "image_id", source, where), source, where + ".image_id");  // throws
+    }
+    if (id_text.empty()) detail::fail(source, fmt::format("viewpoint #{}", i), "empty image_id");
+    const std::string& id = file.ids.emplace_back(id_text);
+
+    simdjson::dom::array pose;
+    if (field(obj, "pose", source, id).get(pose))
+      detail::fail(source, viewpoint_item(id) + ".pose", "expected a JSON array");
+    if (pose.size() != 16)
+      detail::fail(source, viewpoint_item(id), fmt::format("pose has {} numbers, expected 16", pose.size()));
+    double numbers[16];
+    std::size_t k = 0;
+    for (auto value : pose) {
+      if (!value.is_number() || !std::isfinite(numbers[k] = double(value)))
+        detail::number(value, source, fmt::format("{}: pose[{}]", viewpoint_item(id), k));  // throws
+      ++k;
+    }
+    file.positions.emplace_back(numbers[3], numbers[7], numbers[11]);
+
+    bool included = false;
+    if (field(obj, "included", source, id).get(included))
+      detail::fail(source, viewpoint_item(id) + ".included", "expected true or false");
+    file.included.push_back(included ? 1 : 0);
+    read_flags(field(obj, "unobstructed", source, id), n, &file.unobstructed[i * n], &file.open, source, id,
+               "unobstructed");
+    file.open_offsets.push_back(static_cast<std::uint32_t>(file.open.size()));
+    simdjson::dom::element optional;
+    if (!obj.at_key("visible").get(optional))
+      read_flags(optional, n, nullptr, nullptr, source, id, "visible");
+    float height = 0;
+    if (!obj.at_key("height").get(optional))
+      height = static_cast<float>(detail::number(optional, source, viewpoint_item(id) + ".height"));
+    file.heights.push_back(height);
+  }
+  return file;
 }
 
 }  // namespace
@@ -45,84 +117,41 @@ std::vector<std::uint8_t> bool_array(simdjson::dom::element e, std::size_t expec
 Scan Scan::parse(std::string_view json, std::string name, const std::string& source) {
   // One parser per thread, kept from file to file: its buffers are reused rather than allocated anew.
   thread_local simdjson::dom::parser parser;
-  auto root = detail::parse_json(parser, json, source);
-  auto entries = detail::array(root, source, "top level");
-  const std::size_t n = entries.size();
-
-  std::vector<RawViewpoint> raw(n);
-  std::size_t i = 0;
-  for (auto entry : entries) {
-    RawViewpoint& vp = raw[i];
-    const std::string where = fmt::format("viewpoint #{}", i);
-    auto obj = detail::object(entry, source, where);
-    vp.id = detail::string(detail::field(obj, "image_id", source, where), source, where + ".image_id");
-    const std::string item = "viewpoint " + vp.id;
-    if (vp.id.empty()) detail::fail(source, where, "empty image_id");
-    auto pose = detail::array(detail::field(obj, "pose", source, item), source, item + ".pose");
-    if (pose.size() != 16)
-      detail::fail(source, item, fmt::format("pose has {} numbers, expected 16", pose.size()));
-    std::size_t k = 0;
-    for (auto value : pose) {
-      if (!value.is_number() || !std::isfinite(vp.pose[k] = double(value)))
-        detail::number(value, source, fmt::format("{}: pose[{}]", item, k));  // throws the precise error
-      ++k;
-    }
-    vp.included = detail::boolean(detail::field(obj, "included", source, item), source, item + ".included");
-    vp.unobstructed =
-        bool_array(detail::field(obj, "unobstructed", source, item), n, source, item + ": unobstructed");
-    if (detail::has_field(obj, "visible"))
-      bool_array(detail::field(obj, "visible", source, item), n, source, item + ": visible");
-    if (detail::has_field(obj, "height"))
-      vp.height = static_cast<float>(detail::number(obj["height"], source, item + ".height"));
-    ++i;
-  }
+  ConnectivityFile file = read_connectivity(detail::parse_json(parser, json, source), source);
+  const std::size_t n = file.ids.size();
 
   Scan scan;
   scan.name_ = std::move(name);
-  scan.ids_.reserve(n);
-  scan.included_.resize(n);
-  scan.positions_.resize(n);
+  scan.index_of_.reserve(n);
+  for (std::size_t v = 0; v < n; ++v)
+    if (!scan.index_of_.emplace(file.ids[v], static_cast<VertexId>(v)).second)
+      detail::fail(source, viewpoint_item(file.ids[v]), "duplicate viewpoint id");
+  scan.ids_ = std::move(file.ids);
+  scan.included_ = std::move(file.included);
+  scan.positions_ = std::move(file.positions);
   scan.positions_f32_.resize(n);
-  scan.heights_.resize(n);
-  for (std::size_t v = 0; v < n; ++v) {
-    const RawViewpoint& vp = raw[v];
-    if (!scan.index_of_.emplace(vp.id, static_cast<VertexId>(v)).second)
-      detail::fail(source, "viewpoint " + vp.id, "duplicate viewpoint id");
-    scan.ids_.push_back(vp.id);
-    scan.included_[v] = vp.included ? 1 : 0;
-    scan.positions_[v] = Eigen::Vector3d(vp.pose[3], vp.pose[7], vp.pose[11]);
-    scan.positions_f32_[v] = Eigen::Vector3f(static_cast<float>(vp.pose[3]), static_cast<float>(vp.pose[7]),
-                                             static_cast<float>(vp.pose[11]));
-    scan.heights_[v] = vp.height;
-  }
+  for (std::size_t v = 0; v < n; ++v) scan.positions_f32_[v] = scan.positions_[v].cast<float>();
+  scan.heights_ = std::move(file.heights);
 
   // Edges by the R2R rule: both endpoints included and unobstructed; the relation must be symmetric.
   scan.offsets_.assign(n + 1, 0);
+  scan.adjacency_.reserve(file.open.size());
+  scan.lengths_.reserve(file.open.size());
   for (std::size_t u = 0; u < n; ++u) {
-    if (!raw[u].included) continue;
-    for (std::size_t v = 0; v < n; ++v) {
-      if (!raw[u].unobstructed[v] || !raw[v].included) continue;
-      if (u == v) detail::fail(source, "viewpoint " + raw[u].id, "unobstructed to itself");
-      if (!raw[v].unobstructed[u])
-        detail::fail(source, fmt::format("viewpoints {} -> {}", raw[u].id, raw[v].id),
-                     "asymmetric unobstructed (the navigation graph must be undirected)");
-      ++scan.offsets_[u + 1];
+    if (scan.included_[u]) {
+      for (std::uint32_t k = file.open_offsets[u]; k < file.open_offsets[u + 1]; ++k) {
+        const VertexId v = file.open[k];
+        if (!scan.included_[v]) continue;
+        if (u == v) detail::fail(source, viewpoint_item(scan.ids_[u]), "unobstructed to itself");
+        if (!file.unobstructed[v * n + u])
+          detail::fail(source, fmt::format("viewpoints {} -> {}", scan.ids_[u], scan.ids_[v]),
+                       "asymmetric unobstructed (the navigation graph must be undirected)");
+        scan.adjacency_.push_back(v);
+        scan.lengths_.push_back(u < v ? r2r_edge_length(scan.positions_[u], scan.positions_[v])
+                                      : r2r_edge_length(scan.positions_[v], scan.positions_[u]));
+      }
     }
-  }
-  for (std::size_t u = 0; u < n; ++u) scan.offsets_[u + 1] += scan.offsets_[u];
-  scan.adjacency_.resize(scan.offsets_[n]);
-  scan.lengths_.resize(scan.offsets_[n]);
-  for (std::size_t u = 0; u < n; ++u) {
-    if (!raw[u].included) continue;
-    std::size_t slot = scan.offsets_[u];
-    for (std::size_t v = 0; v < n; ++v) {
-      if (!raw[u].unobstructed[v] || !raw[v].included) continue;
-      const double length = u < v ? r2r_edge_length(scan.positions_[u], scan.positions_[v])
-                                  : r2r_edge_length(scan.positions_[v], scan.positions_[u]);
-      scan.adjacency_[slot] = static_cast<VertexId>(v);
-      scan.lengths_[slot] = length;
-      ++slot;
-    }
+    scan.offsets_[u + 1] = static_cast<std::uint32_t>(scan.adjacency_.size());
   }
   return scan;
 }
@@ -141,7 +170,7 @@ Scan Scan::load(const std::filesystem::path& file) {
 }
 
 std::optional<VertexId> Scan::find(std::string_view viewpoint) const {
-  auto it = index_of_.find(std::string(viewpoint));
+  auto it = index_of_.find(viewpoint);
   if (it == index_of_.end()) return std::nullopt;
   return it->second;
 }

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <span>
@@ -77,9 +78,15 @@ class Scan {
  private:
   Scan() = default;
 
+  // Hashes std::string and std::string_view alike, so that find() looks a view up without a copy.
+  struct IdHash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view id) const noexcept { return std::hash<std::string_view>{}(id); }
+  };
+
   std::string name_;
   std::vector<std::string> ids_;
-  std::unordered_map<std::string, VertexId> index_of_;
+  std::unordered_map<std::string, VertexId, IdHash, std::equal_to<>> index_of_;
   std::vector<std::uint8_t> included_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<Eigen::Vector3f> positions_f32_;
