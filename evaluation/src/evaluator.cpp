@@ -24,15 +24,18 @@ std::string list_ids(const std::vector<std::string>& ids) {
   return out;
 }
 
+// The vertex of `viewpoint`, which must be a graph node; `where` names the entry in errors and is
+// called only to throw one.
+template <class Where>
 graph::VertexId resolve(const graph::Scan& scan, const std::string& viewpoint, const std::string& source,
-                        const std::string& item, const std::string& where) {
+                        const std::string& instr_id, Where where) {
   const auto v = scan.find(viewpoint);
   if (!v)
-    throw Error(source, item,
-                fmt::format("{}: unknown viewpoint {} in scan {}", where, viewpoint, scan.name()));
+    throw Error(source, id_item(instr_id),
+                fmt::format("{}: unknown viewpoint {} in scan {}", where(), viewpoint, scan.name()));
   if (!scan.is_node(*v)) {
-    throw Error(source, item,
-                fmt::format("{}: viewpoint {} is not a navigation graph node", where, viewpoint));
+    throw Error(source, id_item(instr_id),
+                fmt::format("{}: viewpoint {} is not a navigation graph node", where(), viewpoint));
   }
   return *v;
 }
@@ -109,7 +112,8 @@ Evaluator::Evaluator(const graph::ScanSet& scans, std::vector<graph::Episode> ep
     target.scan = &scans.scan(ep.scan);
     target.paths = &scans.paths(ep.scan);
     for (std::size_t k = 0; k < ep.path.size(); ++k) {
-      target.reference.push_back(resolve(*target.scan, ep.path[k], "", item, fmt::format("path[{}]", k)));
+      target.reference.push_back(
+          resolve(*target.scan, ep.path[k], "", ep.instr_id, [k] { return fmt::format("path[{}]", k); }));
     }
     target.shortest = target.paths->distance(target.reference.front(), target.reference.back());
     if (!std::isfinite(target.shortest)) throw Error("", item, "goal unreachable from the start");
@@ -124,7 +128,7 @@ Evaluator::Evaluator(const graph::ScanSet& scans, std::vector<graph::Episode> ep
       ids.push_back(ep.instr_id);
     }
     for (auto& id : ids) {
-      if (!target_of_.emplace(id, index).second)
+      if (!slot_of_.emplace(id, Slot{index, expected_.size()}).second)
         throw Error("", id_item(id), "two episodes share this instr_id");
       expected_.push_back(std::move(id));
     }
@@ -133,26 +137,30 @@ Evaluator::Evaluator(const graph::ScanSet& scans, std::vector<graph::Episode> ep
 
 EpisodeMetrics Evaluator::score(const std::string& instr_id, const graph::Trajectory& trajectory,
                                 const std::string& source) const {
-  const auto it = target_of_.find(instr_id);
-  if (it == target_of_.end()) throw Error(source, id_item(instr_id), "not an expected instr_id");
-  return score_target(targets_[it->second], instr_id, trajectory, source);
+  const auto it = slot_of_.find(instr_id);
+  if (it == slot_of_.end()) throw Error(source, id_item(instr_id), "not an expected instr_id");
+  return score_target(targets_[it->second.target], instr_id, trajectory, source);
 }
 
 EpisodeMetrics Evaluator::score_target(const Target& target, const std::string& instr_id,
                                        const graph::Trajectory& trajectory, const std::string& source) const {
-  const std::string item = id_item(instr_id);
-  if (trajectory.empty()) throw Error(source, item, "empty trajectory");
+  if (trajectory.empty()) throw Error(source, id_item(instr_id), "empty trajectory");
   const graph::Scan& scan = *target.scan;
   const graph::ShortestPaths& paths = *target.paths;
   std::vector<graph::VertexId> visited;
   visited.reserve(trajectory.size());
   for (std::size_t k = 0; k < trajectory.size(); ++k) {
-    visited.push_back(resolve(scan, trajectory[k].viewpoint, source, item, fmt::format("trajectory[{}]", k)));
+    if (k > 0 && trajectory[k].viewpoint == trajectory[k - 1].viewpoint) {  // a turn: no new look-up
+      visited.push_back(visited.back());
+      continue;
+    }
+    visited.push_back(resolve(scan, trajectory[k].viewpoint, source, instr_id,
+                              [k] { return fmt::format("trajectory[{}]", k); }));
   }
   const graph::VertexId start = target.reference.front();
   const graph::VertexId goal = target.reference.back();
   if (visited.front() != start) {
-    throw Error(source, item,
+    throw Error(source, id_item(instr_id),
                 fmt::format("trajectory starts at {}, not at the episode start {}",
                             trajectory.front().viewpoint, scan.viewpoint_id(start)));
   }
@@ -165,12 +173,12 @@ EpisodeMetrics Evaluator::score_target(const Target& target, const std::string& 
     if (!scan.adjacent(prev, curr)) {
       if (!options_.allow_jumps) {
         throw Error(
-            source, item,
+            source, id_item(instr_id),
             fmt::format("trajectory[{}] -> [{}]: move {} -> {} does not follow a navigation graph edge",
                         k - 1, k, trajectory[k - 1].viewpoint, trajectory[k].viewpoint));
       }
       if (!std::isfinite(paths.distance(prev, curr))) {
-        throw Error(source, item,
+        throw Error(source, id_item(instr_id),
                     fmt::format("trajectory[{}] -> [{}]: {} is unreachable from {}", k - 1, k,
                                 trajectory[k].viewpoint, trajectory[k - 1].viewpoint));
       }
@@ -199,23 +207,22 @@ Evaluation Evaluator::evaluate(const std::vector<graph::EpisodeResult>& results,
                                const std::string& source) const {
   Evaluation out;
   std::vector<char> scored(expected_.size(), 0);
-  std::unordered_map<std::string, std::size_t> position;
-  for (std::size_t i = 0; i < expected_.size(); ++i) position.emplace(expected_[i], i);
   std::vector<std::string> unexpected;
   std::vector<std::string> repeated;
+  out.episodes.reserve(std::min(results.size(), expected_.size()));
   for (const auto& result : results) {
-    const auto it = position.find(result.instr_id);
-    if (it == position.end()) {
+    const auto it = slot_of_.find(result.instr_id);
+    if (it == slot_of_.end()) {
       unexpected.push_back(result.instr_id);
       continue;
     }
-    if (scored[it->second]) {
+    if (scored[it->second.position]) {
       repeated.push_back(result.instr_id);
       continue;
     }
-    scored[it->second] = 1;
+    scored[it->second.position] = 1;
     out.episodes.push_back(
-        score_target(targets_[target_of_.at(result.instr_id)], result.instr_id, result.trajectory, source));
+        score_target(targets_[it->second.target], result.instr_id, result.trajectory, source));
   }
   std::vector<std::string> missing;
   for (std::size_t i = 0; i < expected_.size(); ++i) {

@@ -17,8 +17,9 @@ double dtw(const graph::ShortestPaths& paths, std::span<const graph::VertexId> r
            std::span<const graph::VertexId> query) {
   require_nonempty(reference, query);
   const std::size_t m = reference.size();
-  std::vector<double> previous(m + 1, graph::kInfinity);
-  std::vector<double> current(m + 1, graph::kInfinity);
+  thread_local std::vector<double> previous, current;  // two rows of M, reused from call to call
+  previous.assign(m + 1, graph::kInfinity);
+  current.assign(m + 1, graph::kInfinity);
   previous[0] = 0.0;
   for (graph::VertexId q : query) {
     const double* row = paths.distances_from(q);

@@ -133,7 +133,11 @@ class Evaluator {
   Options options_;
   std::vector<Target> targets_;
   std::vector<std::string> expected_;
-  std::unordered_map<std::string, std::size_t> target_of_;  // expected instr_id -> targets_ index
+  struct Slot {
+    std::size_t target;    // index in targets_
+    std::size_t position;  // index in expected_
+  };
+  std::unordered_map<std::string, Slot> slot_of_;  // expected instr_id -> its target and position
 };
 
 }  // namespace avln::evaluation
