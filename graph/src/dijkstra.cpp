@@ -5,6 +5,7 @@
 #include <bit>
 
 namespace avln::graph {
+
 inline Dijkstra::Entry Dijkstra::entry(double dist, std::uint32_t counter, VertexId vertex) {
   return static_cast<Entry>(std::bit_cast<std::uint64_t>(dist)) << 64 | static_cast<Entry>(counter) << 32 |
          vertex;
