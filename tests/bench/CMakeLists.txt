@@ -1,5 +1,6 @@
 # One Google Benchmark executable per tests/bench/<name>_bench.cpp, linked with every avln library.
-# speaker_bench also drives the speaker's network through policy/src's private headers (libtorch).
+# follower_bench, speaker_bench and paper_size_bench link avln::policy; speaker_bench also drives the
+# speaker's network through policy/src's private headers (libtorch).
 find_package(benchmark REQUIRED)
 if(TARGET avln::policy)
   find_package(Torch REQUIRED)
@@ -8,7 +9,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.c
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   set(needs_policy OFF)
-  if(name STREQUAL "follower_bench" OR name STREQUAL "speaker_bench")
+  if(name MATCHES "^(follower|speaker|paper_size)_bench$")
     set(needs_policy ON)
   endif()
   if(needs_policy AND NOT TARGET avln::policy)

@@ -24,13 +24,14 @@
 #include <vector>
 
 #include "speaker_internal.hpp"
+#include "speaker_routes.hpp"
 
 namespace {
 
 using namespace avln;
 
-constexpr int kVisual = 321;               // feature columns before the 128 angle columns
-constexpr std::size_t kVocabulary = 919;   // tokens, <PAD> <UNK> <EOS> ... <BOS>
+constexpr int kVisual = 321;  // feature columns before the 128 angle columns
+constexpr std::size_t kVocabulary = bench::kSpeakerVocabulary;
 constexpr std::size_t kStoredViews = 400;  // distinct panoramas of the feature store
 constexpr int kTrainBatch = 16;
 constexpr int kGenerateBatch = 64;
@@ -73,35 +74,14 @@ class StoredFeatures final : public planners::ObservationSource {
   std::vector<float> store_;
 };
 
-// "w" + the base-26 letters of i: distinct words that the tokenizer keeps whole.
-std::string filler_word(std::size_t i) {
-  std::string w = "w";
-  do {
-    w += static_cast<char>('a' + i % 26);
-    i /= 26;
-  } while (i > 0);
-  return w;
-}
-
 struct World {
   World() {
     const auto dir = std::filesystem::temp_directory_path() / "avln_speaker_bench_world";
     graph::SyntheticWorld::generate({.seed = 1}).write(dir);
     scans = std::make_unique<graph::ScanSet>(graph::ScanSet::load(dir / "connectivity"));
-    vocabulary = {"<PAD>", "<UNK>", "<EOS>"};
-    for (std::size_t i = 0; vocabulary.size() + 1 < kVocabulary; ++i) vocabulary.push_back(filler_word(i));
-    vocabulary.push_back("<BOS>");
-    // The training routes of 5-7 steps, each with an instruction of 24-32 words drawn uniformly.
-    std::mt19937_64 rng(7);
-    std::uniform_int_distribution<std::size_t> word(3, kVocabulary - 2), length(24, 32);
-    const auto dataset = graph::Dataset::load(dir / "R2R" / "R2R_train.json");
-    for (auto e : dataset.episodes()) {
-      if (e.path.size() < 5 || e.path.size() > 7) continue;
-      e.instruction.clear();
-      for (std::size_t n = length(rng), k = 0; k < n; ++k)
-        e.instruction += (k ? " " : "") + vocabulary[word(rng)];
-      train.push_back(std::move(e));
-    }
+    bench::SpeakerRoutes routes(graph::Dataset::load(dir / "R2R" / "R2R_train.json"));
+    vocabulary = std::move(routes.vocabulary);
+    train = std::move(routes.train);
   }
   policy::Speaker speaker() const {
     policy::SpeakerConfig c;

@@ -9,6 +9,9 @@ folded into the candidate row, the navigation logits rescored, then the second w
 Losses: navigation cross-entropy on the logits after exploration, where-to-explore and exploration
 cross-entropy on the teacher's actions (the paper's imitation targets). The batch is processed in
 lock-step as in the C++ trainer; episode lengths and candidate counts follow --steps/--candidates.
+Sizes as follower_reference.py's (--visual --hidden --embedding --batch --viewpoints --threads) and
+--knowledge; the paper's, as paper_size_bench: --visual 2048 --hidden 512 --embedding 256 --batch 64
+--knowledge 512 --viewpoints 280.
 
 Usage: OMP_NUM_THREADS=1 /usr/bin/python3 tests/bench/python/active_reference.py [--steps 5.8 --explore 4]
 """
@@ -20,7 +23,7 @@ import torch
 import torch.nn as nn
 import torch.nn.functional as F
 
-from follower_reference import Decoder, Encoder, Env, SoftDotAttention
+from follower_reference import Decoder, Encoder, Env, SoftDotAttention, add_size_arguments, peak_rss
 
 
 class Explorer(nn.Module):
@@ -125,18 +128,21 @@ def main():
     ap.add_argument("--explore", type=int, default=4, help="S: exploration viewpoints per direction")
     ap.add_argument("--vocab", type=int, default=150)
     ap.add_argument("--seconds", type=float, default=5.0)
+    ap.add_argument("--knowledge", type=int, default=256, help="size of the knowledge state")
+    add_size_arguments(ap)
     args = ap.parse_args()
-    torch.set_num_threads(1)
+    torch.set_num_threads(args.threads)
     torch.manual_seed(1)
     rng = np.random.default_rng(1)
-    hidden, emb, aemb, angle, visual, batch, knowledge = 256, 128, 64, 128, 256, 16, 256
+    hidden, emb, aemb, angle, visual, batch = args.hidden, args.embedding, 64, 128, args.visual, args.batch
+    knowledge = args.knowledge
     feat = visual + angle
     enc = Encoder(args.vocab, emb, hidden, 0.5)
     dec = Decoder(hidden, aemb, feat, angle, 0.5, 0.4)
     exp = Explorer(hidden, feat, angle, knowledge)
     modules = (enc, dec, exp)
     opt = torch.optim.Adam([p for m in modules for p in m.parameters()], lr=1e-4)
-    env = Env(rng, 400, feat, angle, args.steps, args.candidates, args.vocab)
+    env = Env(rng, args.viewpoints, feat, angle, args.steps, args.candidates, args.vocab)
 
     def train_step():
         for m in modules:
@@ -154,9 +160,11 @@ def main():
         train_step()
         n += 1
     rate = n / (time.process_time() - start)
-    print(f"pytorch {torch.__version__}, 1 thread, batch {batch}, hidden {hidden}, features {feat}, "
-          f"{args.steps} steps/episode, {args.candidates} candidates/step, S = {args.explore}")
-    print(f"train active imitation: {rate:.2f} it/s")
+    print(f"pytorch {torch.__version__}, {args.threads} thread(s), batch {batch}, hidden {hidden}, "
+          f"word embedding {emb}, knowledge {knowledge}, features {feat}, {args.steps} steps/episode, "
+          f"{args.candidates} candidates/step, S = {args.explore}, "
+          f"{sum(p.numel() for m in modules for p in m.parameters())} parameters")
+    print(f"train active imitation: {rate:.2f} it/s, {peak_rss()}")
 
 
 if __name__ == "__main__":

@@ -5,12 +5,16 @@ max-pooled init and c0 [bwd; fwd], SoftDotAttention, panorama attention, LSTMCel
 candidate logits, critic), the same sizes and batch, EnvDrop's batched rollout loop (every item in
 the batch each step, ended items masked), and per-step numpy feature gathering as EnvDrop's
 _candidate_variable does. Episode lengths and candidate counts follow the C++ bench's measured
-rollout shape (--steps, --candidates).
+rollout shape (--steps, --candidates). The sizes default to follower_bench's; the paper's (as
+paper_size_bench) are --visual 2048 --hidden 512 --embedding 256 --batch 64 --viewpoints 280.
+Prints the peak resident memory of the process after each rate.
 
 Usage: OMP_NUM_THREADS=1 python3 tests/bench/python/follower_reference.py [--steps 5.3 --candidates 4.1]
+       [--visual 256 --hidden 256 --embedding 128 --batch 16 --threads 1 --only teacher,mix,inference]
 """
 import argparse
 import math
+import resource
 import time
 
 import numpy as np
@@ -170,18 +174,20 @@ def main():
     ap.add_argument("--candidates", type=float, default=4.0)
     ap.add_argument("--vocab", type=int, default=150)
     ap.add_argument("--seconds", type=float, default=5.0)
+    add_size_arguments(ap)
+    ap.add_argument("--only", default="teacher,mix,inference", help="which of the three rates to measure")
     args = ap.parse_args()
-    torch.set_num_threads(1)
+    torch.set_num_threads(args.threads)
     torch.manual_seed(1)
     rng = np.random.default_rng(1)
-    hidden, emb, aemb, angle, visual, batch = 256, 128, 64, 128, 256, 16
+    hidden, emb, aemb, angle, visual, batch = args.hidden, args.embedding, 64, 128, args.visual, args.batch
     feat = visual + angle
     enc = Encoder(args.vocab, emb, hidden, 0.5)
     dec = Decoder(hidden, aemb, feat, angle, 0.5, 0.4)
     critic = nn.Sequential(nn.Linear(hidden, hidden), nn.ReLU(), nn.Dropout(0.5), nn.Linear(hidden, 1))
     params = list(enc.parameters()) + list(dec.parameters()) + list(critic.parameters())
     opt = torch.optim.Adam(params, lr=1e-4)
-    env = Env(rng, 400, feat, angle, args.steps, args.candidates, args.vocab)
+    env = Env(rng, args.viewpoints, feat, angle, args.steps, args.candidates, args.vocab)
 
     def train_step(mix):
         for m in (enc, dec, critic):
@@ -209,11 +215,31 @@ def main():
             n += 1
         return n / (time.process_time() - start)
 
-    print(f"pytorch {torch.__version__}, 1 thread, batch {batch}, hidden {hidden}, features {feat}, "
-          f"{args.steps} steps/episode, {args.candidates} candidates/step")
-    print(f"train teacher: {rate(lambda: train_step(False)):.2f} it/s")
-    print(f"train mix:     {rate(lambda: train_step(True)):.2f} it/s")
-    print(f"inference:     {64 * rate(infer):.1f} episodes/s")
+    print(f"pytorch {torch.__version__}, {args.threads} thread(s), batch {batch}, hidden {hidden}, word embedding {emb}, "
+          f"features {feat}, {args.steps} steps/episode, {args.candidates} candidates/step, "
+          f"{sum(p.numel() for p in params)} parameters")
+    only = args.only.split(",")
+    if "teacher" in only:
+        print(f"train teacher: {rate(lambda: train_step(False)):.2f} it/s, {peak_rss()}")
+    if "mix" in only:
+        print(f"train mix:     {rate(lambda: train_step(True)):.2f} it/s, {peak_rss()}")
+    if "inference" in only:
+        print(f"inference:     {64 * rate(infer):.1f} episodes/s, {peak_rss()}")
+
+
+def add_size_arguments(ap):
+    """The model sizes and the feature store shared by the follower's and the active agent's peers."""
+    ap.add_argument("--visual", type=int, default=256, help="visual feature columns (before the 128 angle ones)")
+    ap.add_argument("--hidden", type=int, default=256)
+    ap.add_argument("--embedding", type=int, default=128, help="word embedding")
+    ap.add_argument("--batch", type=int, default=16, help="training batch (inference runs 64 episodes)")
+    ap.add_argument("--viewpoints", type=int, default=400, help="panoramas in the in-memory feature store")
+    ap.add_argument("--threads", type=int, default=1)
+
+
+def peak_rss():
+    """The process's peak resident memory so far (ru_maxrss, KiB on Linux)."""
+    return f"peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB"
 
 
 if __name__ == "__main__":

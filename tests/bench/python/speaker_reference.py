@@ -13,13 +13,16 @@ steps (--length-weights, the C++ bench's measured mix), instructions of 24-32 ra
 <BOS> and <EOS> over 919 tokens. Every training batch is gathered with numpy from a store of random
 panoramas (the panorama and the taken candidate's row per step, angle features of the heading), as
 EnvDrop's speaker reads its environment's features; the C++ side also sweeps each viewpoint's
-candidates (its BM_SpeakerObserveRoutes measures that part alone).
+candidates (its BM_SpeakerObserveRoutes measures that part alone). The sizes default to
+speaker_bench's; the paper's (as paper_size_bench) are --visual 2048 --hidden 512 --embedding 256
+--batch 64 --viewpoints 280. Prints the peak resident memory of the process after each rate.
 
 Usage: OMP_NUM_THREADS=1 /usr/bin/python3 tests/bench/python/speaker_reference.py [--seconds 5]
-       [--only train,network,generate]
+       [--only train,network,generate] [--visual 321 --hidden 256 --embedding 128 --batch 16 --threads 1]
 """
 import argparse
 import math
+import resource
 import time
 
 import numpy as np
@@ -140,13 +143,19 @@ def main():
     ap.add_argument("--words", type=int, default=30, help="words per greedy instruction at most")
     ap.add_argument("--seconds", type=float, default=5.0)
     ap.add_argument("--only", default="train,network,generate", help="which of the three rates to measure")
+    ap.add_argument("--visual", type=int, default=321, help="visual feature columns (before the 128 angle ones)")
+    ap.add_argument("--hidden", type=int, default=256)
+    ap.add_argument("--embedding", type=int, default=128, help="word embedding")
+    ap.add_argument("--batch", type=int, default=16, help="training batch (generation runs 64 routes)")
+    ap.add_argument("--viewpoints", type=int, default=400, help="panoramas in the in-memory feature store")
+    ap.add_argument("--threads", type=int, default=1)
     args = ap.parse_args()
-    torch.set_num_threads(1)
+    torch.set_num_threads(args.threads)
     torch.manual_seed(1)
     rng = np.random.default_rng(1)
-    hidden, emb, angle, visual, batch, generate_batch = 256, 128, 128, 321, 16, 64
+    hidden, emb, angle, visual, batch, generate_batch = args.hidden, args.embedding, 128, args.visual, args.batch, 64
     weights = np.array([float(w) for w in args.length_weights.split(",")])
-    routes = Routes(rng, 400, visual, angle, np.array([5, 6, 7]), weights / weights.sum(), args.vocab)
+    routes = Routes(rng, args.viewpoints, visual, angle, np.array([5, 6, 7]), weights / weights.sum(), args.vocab)
     model = Speaker(args.vocab, visual + angle, angle, emb, hidden, 0.5, 0.3)
     opt = torch.optim.Adam(model.parameters(), lr=1e-3)
     bos = args.vocab - 1
@@ -163,14 +172,16 @@ def main():
         opt.step()
         return loss.item()
 
-    fixed_batches = [routes.batch(batch) for _ in range(8)]  # gathered once: the network's part alone
+    only = args.only.split(",")
+    # Gathered once, and only when measured (64 routes at 2,176 columns are 140 MB): the network's part alone.
+    fixed_batches = [routes.batch(batch) for _ in range(8)] if "network" in only else []
     taken = [0]
 
     def train_network():
         taken[0] += 1
         return train_on(fixed_batches[taken[0] % len(fixed_batches)])
 
-    fixed = routes.batch(generate_batch)[:3]  # the routes are observed once, outside the timing
+    fixed = routes.batch(generate_batch)[:3] if "generate" in only else None  # observed once, outside the timing
     spoken = [0, 0]
 
     with torch.no_grad():
@@ -208,17 +219,21 @@ def main():
 
     parameters = sum(p.numel() for p in model.parameters())
     mean_steps = float((np.array([5, 6, 7]) * weights).sum() / weights.sum())
-    print(f"pytorch {torch.__version__}, 1 thread, batch {batch}, hidden {hidden}, word embedding {emb}, "
+    print(f"pytorch {torch.__version__}, {args.threads} thread(s), batch {batch}, hidden {hidden}, word embedding {emb}, "
           f"features {visual + angle}, vocabulary {args.vocab}, {mean_steps:.2f} steps/route, {parameters} parameters")
-    only = args.only.split(",")
     if "train" in only:
-        print(f"train:         {rate(lambda: train_on(routes.batch(batch))):.2f} it/s")
+        print(f"train:         {rate(lambda: train_on(routes.batch(batch))):.2f} it/s, {peak_rss()}")
     if "network" in only:
-        print(f"train network: {rate(train_network):.2f} it/s (batches gathered beforehand)")
+        print(f"train network: {rate(train_network):.2f} it/s (batches gathered beforehand), {peak_rss()}")
     if "generate" in only:
         generated = rate(generate)
         print(f"generate:      {generate_batch * generated:.1f} instructions/s (batch {generate_batch}, "
-              f"{spoken[0] / spoken[1]:.1f} words/instruction)")
+              f"{spoken[0] / spoken[1]:.1f} words/instruction), {peak_rss()}")
+
+
+def peak_rss():
+    """The process's peak resident memory so far (ru_maxrss, KiB on Linux)."""
+    return f"peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB"
 
 
 if __name__ == "__main__":
