@@ -4,8 +4,9 @@
 // batch 64, EnvDrop's sizes (hidden 512, word embedding 256). Follower training (imitation) and
 // inference, the active agent's imitation iteration (S = 1 and 4) and the speaker's training step, on
 // the synthetic world's training episodes and 1 libtorch thread (AVLN_BENCH_THREADS to change it).
-// Each benchmark reports its own peak resident memory (peak_rss_MiB, the peak reset before it) and
-// the cache's size on disk (cache_MiB). The PyTorch peers are follower_reference.py,
+// Each benchmark reports the process's peak resident memory so far (peak_rss_MiB: run one benchmark
+// per process for its own, as tests/bench/run_paper_size.sh does) and the cache's size on disk
+// (cache_MiB). The PyTorch peers are follower_reference.py,
 // active_reference.py and speaker_reference.py in tests/bench/python/, given the same sizes.
 // Usage: build/tests/bench/paper_size_bench [--benchmark_filter=Follower]
 #include <benchmark/benchmark.h>
@@ -61,9 +62,6 @@ double peak_rss_mib() {
   }
   return 0;
 }
-
-// Starts a new peak: VmHWM becomes the current resident size.
-void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 // Writes the TSV of the scans' viewpoints (36 x 2,048 deterministic values in [0, 1), like ReLU
 // activations) and builds the float16 cache from it, as `avln observations cache` does.
@@ -153,7 +151,6 @@ void time_steps(benchmark::State& state, const Step& step, double items_per_step
 void BM_FollowerTrainTeacher(benchmark::State& state) {
   policy::configure_process_runtime(bench_threads());
   const auto& w = world();
-  reset_peak_rss();
   auto f = w.follower();
   policy::FollowerTrainer t(f, *w.scans, *w.features, w.train->episodes(),
                             {.batch = kBatch, .feedback = policy::Feedback::teacher, .learning_rate = 1e-4});
@@ -167,7 +164,6 @@ void BM_FollowerTrainTeacher(benchmark::State& state) {
 void BM_FollowerInference(benchmark::State& state) {
   policy::configure_process_runtime(bench_threads());
   const auto& w = world();
-  reset_peak_rss();
   auto f = w.follower();
   const std::span<const graph::Episode> batch(w.train->episodes().data(), kBatch);
   planners::Navigator nav(*w.scans, f, {.choice = planners::Choice::teacher}, w.features.get());
@@ -180,7 +176,6 @@ void BM_FollowerInference(benchmark::State& state) {
 void BM_ActiveTrainTeacher(benchmark::State& state) {
   policy::configure_process_runtime(bench_threads());
   const auto& w = world();
-  reset_peak_rss();
   policy::ActiveAgent agent(w.follower(), {.knowledge = kKnowledge}, 1);
   policy::ActiveTrainer t(
       agent, *w.scans, *w.features, w.train->episodes(),
@@ -196,7 +191,6 @@ void BM_ActiveTrainTeacher(benchmark::State& state) {
 void BM_SpeakerTrain(benchmark::State& state) {
   policy::configure_process_runtime(bench_threads());
   const auto& w = world();
-  reset_peak_rss();
   auto s = w.speaker();
   policy::SpeakerTrainer t(s, *w.scans, *w.features, w.speaker_routes->train, {.batch = kBatch});
   const auto step = [&] { benchmark::DoNotOptimize(t.step()); };

@@ -164,7 +164,7 @@ def main():
           f"word embedding {emb}, knowledge {knowledge}, features {feat}, {args.steps} steps/episode, "
           f"{args.candidates} candidates/step, S = {args.explore}, "
           f"{sum(p.numel() for m in modules for p in m.parameters())} parameters")
-    print(f"train active imitation: {rate:.2f} it/s, {peak_rss()}")
+    print(f"train active imitation: {rate:.3g} it/s, {peak_rss()}")
 
 
 if __name__ == "__main__":

@@ -69,6 +69,8 @@ class Decoder(nn.Module):
         self.candidate_query = nn.Linear(hidden, feat, bias=False)
 
     def fdrop(self, x):
+        if not self.training:  # dropout is the identity: no copy (as the C++ decoder)
+            return x
         return torch.cat((self.drop_env(x[..., :self.visual]), x[..., self.visual:]), -1)
 
     def forward(self, action, pano, cand, h_t, c_t, ctx, mask):
@@ -220,11 +222,11 @@ def main():
           f"{sum(p.numel() for p in params)} parameters")
     only = args.only.split(",")
     if "teacher" in only:
-        print(f"train teacher: {rate(lambda: train_step(False)):.2f} it/s, {peak_rss()}")
+        print(f"train teacher: {rate(lambda: train_step(False)):.3g} it/s, {peak_rss()}")
     if "mix" in only:
-        print(f"train mix:     {rate(lambda: train_step(True)):.2f} it/s, {peak_rss()}")
+        print(f"train mix:     {rate(lambda: train_step(True)):.3g} it/s, {peak_rss()}")
     if "inference" in only:
-        print(f"inference:     {64 * rate(infer):.1f} episodes/s, {peak_rss()}")
+        print(f"inference:     {64 * rate(infer):.4g} episodes/s, {peak_rss()}")
 
 
 def add_size_arguments(ap):

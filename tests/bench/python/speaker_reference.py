@@ -222,9 +222,9 @@ def main():
     print(f"pytorch {torch.__version__}, {args.threads} thread(s), batch {batch}, hidden {hidden}, word embedding {emb}, "
           f"features {visual + angle}, vocabulary {args.vocab}, {mean_steps:.2f} steps/route, {parameters} parameters")
     if "train" in only:
-        print(f"train:         {rate(lambda: train_on(routes.batch(batch))):.2f} it/s, {peak_rss()}")
+        print(f"train:         {rate(lambda: train_on(routes.batch(batch))):.3g} it/s, {peak_rss()}")
     if "network" in only:
-        print(f"train network: {rate(train_network):.2f} it/s (batches gathered beforehand), {peak_rss()}")
+        print(f"train network: {rate(train_network):.3g} it/s (batches gathered beforehand), {peak_rss()}")
     if "generate" in only:
         generated = rate(generate)
         print(f"generate:      {generate_batch * generated:.1f} instructions/s (batch {generate_batch}, "
