@@ -65,7 +65,6 @@ ConnectivityFile read_connectivity(simdjson::dom::element root, const std::strin
   file.included.reserve(n);
   file.positions.reserve(n);
   file.heights.reserve(n);
-  file.unobstructed.resize(n * n);
   file.open_offsets.reserve(n + 1);
   file.open_offsets.push_back(0);
   for (auto entry : entries) {
@@ -98,6 +97,9 @@ ConnectivityFile read_connectivity(simdjson::dom::element root, const std::strin
     if (field(obj, "included", source, id).get(included))
       detail::fail(source, viewpoint_item(id) + ".included", "expected true or false");
     file.included.push_back(included ? 1 : 0);
+    // Grown row by row, so that a file claiming many viewpoints with short rows is refused at its first
+    // row instead of allocating n^2 flags up front.
+    file.unobstructed.resize((i + 1) * n);
     read_flags(field(obj, "unobstructed", source, id), n, &file.unobstructed[i * n], &file.open, source, id,
                "unobstructed");
     file.open_offsets.push_back(static_cast<std::uint32_t>(file.open.size()));
