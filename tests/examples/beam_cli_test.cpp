@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "cli_runner.hpp"
+#include "small_active.hpp"
 #include "small_follower.hpp"
 #include "small_world.hpp"
 #include "test_data.hpp"
@@ -110,32 +111,7 @@ TEST(BeamCli, BadBeamOptionsAreOneLineErrors) {
 TEST(BeamCli, AnActiveAgentExploresAtEachExpansion) {
   const auto dir = temp_dir("beam_cli_active");
   const auto w = small_world();
-  const auto trained = run_cli({"train",
-                                "active",
-                                "--follower",
-                                small_follower_checkpoint().string(),
-                                "--data",
-                                w.string(),
-                                "--train",
-                                (w / "R2R" / "R2R_train.json").string(),
-                                "--val",
-                                (w / "R2R" / "R2R_val_unseen.json").string(),
-                                "--out",
-                                (dir / "run").string(),
-                                "--curriculum",
-                                "1",
-                                "--iters",
-                                "1",
-                                "--val-every",
-                                "1",
-                                "--batch",
-                                "2",
-                                "--knowledge",
-                                "8",
-                                "--object-min-count",
-                                "1",
-                                "--max-steps",
-                                "4"});
+  const auto trained = run_cli(with_option(small_active_args(dir / "run", "1"), "--max-steps", "4"));
   ASSERT_EQ(trained.exit_code, 0) << trained.err;
   const auto active = dir / "run" / "steps-1" / "best.pt";
   const auto r = run_cli(run_args(dir, {"--beam", "2", "--explore-steps", "1"}, active));

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "cli_runner.hpp"
+#include "small_active.hpp"
 #include "small_follower.hpp"
 #include "small_speaker.hpp"
 #include "small_world.hpp"
@@ -33,34 +34,10 @@ std::vector<std::string> follower_args(const std::filesystem::path& out) {
 
 // The active agent on one curriculum stage (S = 1): its files are in the stage's folder steps-1.
 std::vector<std::string> active_args(const std::filesystem::path& out) {
-  const auto w = small_world();
-  return {"train",
-          "active",
-          "--follower",
-          small_follower_checkpoint().string(),
-          "--data",
-          w.string(),
-          "--train",
-          (w / "R2R" / "R2R_train.json").string(),
-          "--val",
-          (w / "R2R" / "R2R_val_unseen.json").string(),
-          "--out",
-          out.string(),
-          "--curriculum",
-          "1",
-          "--iters",
-          "40",
-          "--val-every",
-          "4",
-          "--batch",
-          "2",
-          "--knowledge",
-          "8",
-          "--object-min-count",
-          "1",
-          "--max-steps",
-          "4",
-          "--quiet"};
+  auto args = with_option(with_option(small_active_args(out, "1"), "--iters", "40"), "--val-every", "4");
+  args = with_option(with_option(args, "--batch", "2"), "--max-steps", "4");
+  args.push_back("--quiet");
+  return args;
 }
 
 // Runs `args` (an avln-learn command line) killed with SIGKILL after `seconds`; its exit code (137 when

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "cli_runner.hpp"
+#include "small_active.hpp"
 #include "small_follower.hpp"
 #include "small_world.hpp"
 #include "test_data.hpp"
@@ -19,33 +20,7 @@ std::filesystem::path follower() { return small_follower_checkpoint(); }
 
 std::vector<std::string> active_args(const std::filesystem::path& out, const std::string& curriculum,
                                      const std::filesystem::path& from = follower()) {
-  const auto w = small_world();
-  return {"train",
-          "active",
-          "--follower",
-          from.string(),
-          "--data",
-          w.string(),
-          "--train",
-          (w / "R2R" / "R2R_train.json").string(),
-          "--val",
-          (w / "R2R" / "R2R_val_unseen.json").string(),
-          "--out",
-          out.string(),
-          "--curriculum",
-          curriculum,
-          "--iters",
-          "2",
-          "--val-every",
-          "2",
-          "--batch",
-          "4",
-          "--knowledge",
-          "8",
-          "--object-min-count",
-          "1",
-          "--max-steps",
-          "8"};
+  return small_active_args(out, curriculum, from);
 }
 
 TEST(TrainActiveCli, RunsACurriculumStageAfterStageFromTheBestCheckpoint) {
