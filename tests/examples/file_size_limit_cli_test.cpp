@@ -22,11 +22,7 @@ namespace fs = std::filesystem;
 // Runs an avln program with files limited to `kilobytes` (in 512-byte blocks for POSIX sh).
 CliResult run_file_limited(const std::string& program, std::size_t kilobytes,
                            const std::vector<std::string>& args) {
-  std::vector<std::string> command{"sh", "-c",
-                                   "ulimit -f " + std::to_string(kilobytes * 2) + " && exec \"$0\" \"$@\"",
-                                   cli_program(program).string()};
-  command.insert(command.end(), args.begin(), args.end());
-  return run_process(command);
+  return run_cli_limited(program, "-f " + std::to_string(kilobytes * 2), args);
 }
 
 // The command failed in one line naming `output`, and `folder` holds nothing but `keep`.

@@ -24,11 +24,7 @@ namespace fs = std::filesystem;
 // Runs an avln program under an address-space limit of `megabytes`.
 CliResult run_limited(const std::string& program, std::size_t megabytes,
                       const std::vector<std::string>& args) {
-  std::vector<std::string> command{"sh", "-c",
-                                   "ulimit -v " + std::to_string(megabytes * 1024) + " && exec \"$0\" \"$@\"",
-                                   cli_program(program).string()};
-  command.insert(command.end(), args.begin(), args.end());
-  return run_process(command);
+  return run_cli_limited(program, "-v " + std::to_string(megabytes * 1024), args);
 }
 
 void expect_one_line_error(const CliResult& r, const std::string& message) {

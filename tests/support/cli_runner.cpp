@@ -54,4 +54,12 @@ CliResult run_cli(const std::vector<std::string>& args, const std::vector<std::s
   return run_process(command, environment);
 }
 
+CliResult run_cli_limited(const std::string& name, const std::string& limit,
+                          const std::vector<std::string>& args) {
+  std::vector<std::string> command{"sh", "-c", "ulimit " + limit + " && exec \"$0\" \"$@\"",
+                                   cli_program(name).string()};
+  command.insert(command.end(), args.begin(), args.end());
+  return run_process(command);
+}
+
 }  // namespace avln::test

@@ -23,5 +23,9 @@ CliResult run_process(const std::vector<std::string>& command,
                       const std::vector<std::string>& environment = {});
 // The avln program of this build tree with these arguments.
 CliResult run_cli(const std::vector<std::string>& args, const std::vector<std::string>& environment = {});
+// The program `name` ("avln" or "avln-learn") of this build tree under a shell resource limit, `limit`
+// being the arguments of sh's ulimit (e.g. "-v 1048576": 1 GB of address space; "-f 2": 1 KB files).
+CliResult run_cli_limited(const std::string& name, const std::string& limit,
+                          const std::vector<std::string>& args);
 
 }  // namespace avln::test
