@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package avln needs to build, test and benchmark.
+# Installs every Debian 12 package avln needs to build, test and benchmark (clang and its runtime
+# libraries, libFuzzer among them, for the fuzz targets of tests/fuzz/).
 # Usage: sudo ./install-deps.sh   (idempotent; skips apt when everything is present)
 set -euo pipefail
 packages=(
@@ -11,6 +12,7 @@ packages=(
   libsimdjson-dev nlohmann-json3-dev libcli11-dev libfmt-dev zlib1g-dev libcairo2-dev
   python3 python3-dev pybind11-dev python3-pytest python3-networkx python3-numpy python3-torch hyperfine
   clang-format
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
