@@ -160,7 +160,11 @@ FeatureCache FeatureCache::open(const std::filesystem::path& cache) {
     throw Error(file, "header", fmt::format("bad D {}", header.dim));
   out.dim_ = header.dim;
   const std::uint64_t row_bytes = kViewCount * header.dim * element_size(out.type_);
-  if (header.data_offset < sizeof(Header) || header.count > (std::uint64_t{1} << 40) / row_bytes ||
+  // Every offset and size below 2^40, so that no sum of them wraps around; rows aligned for mapped_views.
+  constexpr std::uint64_t kMaxOffset = std::uint64_t{1} << 40;
+  if (header.data_offset < sizeof(Header) || header.data_offset > kMaxOffset ||
+      header.data_offset % alignof(float) != 0 || header.index_bytes > kMaxOffset ||
+      header.count > kMaxOffset / row_bytes ||
       header.index_offset != header.data_offset + header.count * row_bytes)
     throw Error(file, "header", "inconsistent offsets");
   out.data_offset_ = header.data_offset;

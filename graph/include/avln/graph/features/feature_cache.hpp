@@ -10,7 +10,8 @@
 //                     u64 data offset (4096), u64 index offset, u64 index bytes, u64 FNV-1a-64 of the index;
 //   data:  row r = 36 x D values (view-major) at data offset + r * 36 * D * element size;
 //   index: per row, in row order: u32 scan length, u32 viewpoint length, the scan id, the viewpoint id.
-// Opening checks the magic, the version, that the file size equals index offset + index bytes and that
+// Opening checks the magic, the version, that the offsets and sizes lie below 2^40 (no sum of them wraps)
+// with the data offset a multiple of 4, that the file size equals index offset + index bytes and that
 // the index offset matches the row count (catching truncation), and the index checksum.
 #pragma once
 
