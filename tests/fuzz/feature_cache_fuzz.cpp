@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fuzz_file.hpp>
 #include <fuzz_inputs.hpp>
+#include <fuzz_sink.hpp>
 #include <vector>
 
 namespace {
@@ -41,7 +42,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& viewpoint : avln::fuzz::kCacheViewpoints) {
       if (!cache.has(avln::fuzz::kCacheScan, viewpoint)) continue;
       cache.copy_views(avln::fuzz::kCacheScan, viewpoint, views);
-      (void)cache.mapped_views(avln::fuzz::kCacheScan, viewpoint);
+      float sum = 0;  // read through the mapped span too (alignment, bounds)
+      for (float x : cache.mapped_views(avln::fuzz::kCacheScan, viewpoint)) sum += x;
+      for (float x : views) sum += x;
+      avln::fuzz::keep(sum);
     }
   } catch (const avln::Error&) {
   }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <fuzz_file.hpp>
 #include <fuzz_inputs.hpp>
+#include <fuzz_sink.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
@@ -15,8 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (float x : row.features) sum += x;
       sum += static_cast<double>(row.scan.size() + row.viewpoint.size());
     });
-    static volatile double sink = 0;
-    sink = sum;
+    avln::fuzz::keep(sum);
   } catch (const avln::Error&) {
   }
   return 0;
