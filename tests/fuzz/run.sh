@@ -21,6 +21,9 @@ if [ -n "${AVLN_DATA:-}" ] && [ -d "$AVLN_DATA" ]; then data_args=("$AVLN_DATA")
 "$build/make_corpus" "$build/corpus" "${data_args[@]}"
 mkdir -p "$build/logs"
 
+# The targets that read a path write each input to a scratch file: in memory (/dev/shm) that is ten
+# times faster than on disk.
+if [ -z "${TMPDIR:-}" ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 limits=(-rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10)
 # The corpus folder (where new inputs go), then the committed inputs of past findings, when any.
 corpora() {
