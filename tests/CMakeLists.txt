@@ -42,6 +42,9 @@ avln_add_test_suite(continuous avln::continuous avln::synthetic)
 avln_add_test_suite(examples avln::synthetic)
 if(TARGET avln::policy)
   avln_add_test_suite(policy avln::policy avln::evaluation avln::synthetic ENVIRONMENT OMP_NUM_THREADS=1)
+  # The data-parallel CLI tests compare the checkpoints of avln-learn runs on the CLI tests' small world.
+  target_include_directories(policy_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/examples)
+  add_dependencies(policy_tests avln avln-learn)
 endif()
 
 if(AVLN_BUILD_BENCHMARKS)

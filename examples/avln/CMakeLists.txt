@@ -13,6 +13,7 @@ install(TARGETS avln RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TARGET avln::policy)
   add_executable(avln-learn learn_main.cpp learned_commands.cpp train_command.cpp run_command.cpp demo_command.cpp
+                          data_parallel_options.cpp
                           speaker_command.cpp)
   target_compile_options(avln-learn PRIVATE ${AVLN_WARNINGS})
   target_link_libraries(avln-learn PRIVATE ${avln_libraries} avln::policy)

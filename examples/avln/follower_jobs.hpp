@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "data_parallel_options.hpp"
+
 namespace avln::cli {
 
 struct TrainCliOptions {
@@ -36,6 +38,8 @@ struct TrainCliOptions {
   double feature_dropout = 0.4, environment_dropout = 0.0;
   int max_steps = 35;
   std::string variant = "auto";  // validation id rules (evaluation::resolve_variant)
+  double dropout = 0.5;          // the follower's own dropout (FollowerConfig::dropout)
+  DataParallelCliOptions parallel;
 };
 
 // The released notebook's entropy-gate thresholds for navigation steps 0-6, then 3.0 (never exceeded).

@@ -17,6 +17,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "data_parallel_options.hpp"
 #include "learned_commands.hpp"
 #include "output_path.hpp"
 #include "training_data.hpp"
@@ -37,9 +38,13 @@ struct SpeakerCliOptions {
   double dropout = 0.5, feature_dropout = 0.3;
   std::size_t min_count = 5, object_min_count = 5;
   bool resume = false, overwrite = false, quiet = false;
+  DataParallelCliOptions parallel;
 };
 
 void train_speaker(const SpeakerCliOptions& o) {
+  if (launch_local_ranks(o.parallel)) return;
+  const auto group = join_group(o.parallel);
+  const bool quiet = o.quiet || !o.parallel.reports();
   policy::configure_process_runtime(o.threads);
   const std::filesystem::path data = o.data;
   TrainingData d(data, o.train, o.val, "auto");
@@ -67,11 +72,13 @@ void train_speaker(const SpeakerCliOptions& o) {
   for (std::size_t i = 0; i < o.val.size(); ++i) (i ? id.raw(", ") : id).str(o.val[i]);
   id.raw("], ").key("speaker").raw(config.to_json()).raw(", ").key("options").raw(t.to_json());
   id.raw(", ").key("vocabulary_size").num(config.vocabulary.size()).raw("}\n");
-  if (!o.quiet)
+  if (!quiet)
     std::printf(
         "speaker: %zu parameters, vocabulary %zu, features %d, %zu training instructions, %d thread(s)\n",
         speaker.parameter_count(), config.vocabulary.size(), config.feature_size, d.train_episodes.size(),
         o.threads);
+  if (!quiet && group)
+    std::printf("data-parallel: %d ranks share each batch of %d\n", group->size(), o.batch);
   const policy::SetValidator bleu = [&](const policy::ValidationSet& set) {
     const auto s = policy::speaker_bleu(speaker, d.scans, *observations.features, set.episodes, 64);
     const double loss = policy::speaker_loss(speaker, d.scans, *observations.features, set.episodes, 64);
@@ -84,9 +91,10 @@ void train_speaker(const SpeakerCliOptions& o) {
                                              .resume = o.resume,
                                              .overwrite = o.overwrite,
                                              .identity = id.take(),
-                                             .progress_style = graph::progress_style(stdout, o.quiet)},
+                                             .progress_style = graph::progress_style(stdout, quiet),
+                                             .group = group.get()},
                                             std::cout);
-  if (!o.quiet)
+  if (!quiet)
     std::printf("done: %lld iterations in %.1f s; best %s BLEU %.4f at iteration %lld (%s)\n",
                 summary.iterations, summary.seconds,
                 d.validation.empty() ? "-" : d.validation[0].name.c_str(), summary.best_score,
@@ -241,6 +249,7 @@ void add_train_speaker_command(CLI::App& train) {
   s->add_flag("--resume", o->resume, "continue the run in --out");
   s->add_flag("--overwrite", o->overwrite, "replace a run in --out");
   s->add_flag("--quiet", o->quiet, "no progress and no summary (errors only)");
+  add_data_parallel_options(*s, o->parallel);
   s->callback([o] { train_speaker(*o); });
 }
 

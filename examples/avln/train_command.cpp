@@ -84,6 +84,7 @@ struct ActiveCliOptions {
   int max_steps = 35;
   std::string variant = "auto";
   bool quiet = false;
+  DataParallelCliOptions parallel;
 };
 
 // "1,2,3,4" as lengths; throws avln::Error naming --curriculum for an entry that is not an integer.
@@ -181,6 +182,9 @@ AugmentSpeaker augment_speaker(policy::Speaker speaker, const std::string& file,
 void train_follower(const TrainCliOptions& o) {
   if (!o.augment_speaker.empty() && o.augment.empty())
     throw policy::Error("", "--augment-speaker", "needs --augment (the routes it writes instructions for)");
+  if (launch_local_ranks(o.parallel)) return;
+  const auto group = join_group(o.parallel);
+  const bool quiet = o.quiet || !o.parallel.reports();
   policy::configure_process_runtime(o.threads);
   std::optional<policy::Speaker> speaker;
   if (!o.augment_speaker.empty()) speaker = policy::Speaker::load(o.augment_speaker);
@@ -202,6 +206,7 @@ void train_follower(const TrainCliOptions& o) {
     config.word_embedding = o.embedding;
     config.feature_dropout = o.feature_dropout;
     config.environment_dropout = o.environment_dropout;
+    config.dropout = o.dropout;
     config.observations =
         policy::ObservationSpec::from_data(data / "BBox", d.scans, d.train_scans, o.object_min_count);
     config.observations.view_encoding = parse_enum<policy::ViewEncoding>(o.view_encoding).value();
@@ -236,7 +241,7 @@ void train_follower(const TrainCliOptions& o) {
   policy::FollowerTrainer trainer(follower, d.scans, *observations.features, d.train_episodes, t,
                                   std::move(augmentation));
   d.check_validation(*observations.features, o.val);
-  if (!o.quiet)
+  if (!quiet)
     std::printf(
         "follower: %zu parameters, vocabulary %zu, features %d (%zu object words as %s + %d angle + %d "
         "graph), "
@@ -248,6 +253,8 @@ void train_follower(const TrainCliOptions& o) {
             ? ""
             : (" (+ " + std::to_string(d.augment_episodes.size()) + " augmented)").c_str(),
         on_the_fly ? (", instructions written on the fly by " + o.augment_speaker).c_str() : "", o.threads);
+  if (!quiet && group)
+    std::printf("data-parallel: %d ranks share each batch of %d\n", group->size(), o.batch);
   const auto summary = policy::run_training(trainer, d.validation, d.validator(),
                                             {.dir = o.out,
                                              .iterations = o.iters,
@@ -255,9 +262,10 @@ void train_follower(const TrainCliOptions& o) {
                                              .resume = o.resume,
                                              .overwrite = o.overwrite,
                                              .identity = identity(o, config, t),
-                                             .progress_style = graph::progress_style(stdout, o.quiet)},
+                                             .progress_style = graph::progress_style(stdout, quiet),
+                                             .group = group.get()},
                                             std::cout);
-  if (o.quiet) return;
+  if (quiet) return;
   std::printf("done: %lld iterations in %.1f s; best %s SR %.3f at iteration %lld (%s)\n", summary.iterations,
               summary.seconds, d.validation.empty() ? "-" : d.validation[0].name.c_str(), summary.best_score,
               summary.best_iteration, (std::filesystem::path(o.out) / "best.pt").string().c_str());
@@ -267,6 +275,9 @@ namespace {
 
 void train_active(const ActiveCliOptions& o) {
   const auto lengths = parse_curriculum(o.curriculum);
+  if (launch_local_ranks(o.parallel)) return;
+  const auto group = join_group(o.parallel);
+  const bool quiet = o.quiet || !o.parallel.reports();
   policy::configure_process_runtime(o.threads);
   const std::filesystem::path data = o.data;
   // Load once to read the config, then with the encoder of the stored vocabulary.
@@ -322,13 +333,15 @@ void train_active(const ActiveCliOptions& o) {
     id.raw(", ").key("augment_ml_weight").num(o.augment_ml_weight).raw(", ");
   }
   id.key("explorer").raw(explorer.to_json()).raw(", ").key("options").raw(t.to_json()).raw("}");
-  if (!o.quiet)
+  if (!quiet)
     std::printf(
         "active agent: %zu parameters (follower %s, explorer knowledge %d), features %d, %zu training "
         "episodes, "
         "curriculum %s, %lld iterations per stage, %d thread(s)\n",
         agent.parameter_count(), o.follower.c_str(), explorer.knowledge, config.feature_size,
         d.train_episodes.size(), o.curriculum.c_str(), o.iters, o.threads);
+  if (!quiet && group)
+    std::printf("data-parallel: %d ranks share each batch of %d\n", group->size(), o.batch);
   const auto summaries =
       policy::run_curriculum(agent, encode, d.scans, *observations.features, d.train_episodes, t, lengths,
                              d.validation, d.validator(),
@@ -338,9 +351,10 @@ void train_active(const ActiveCliOptions& o) {
                               .resume = o.resume,
                               .overwrite = o.overwrite,
                               .identity = id.take(),
-                              .progress_style = graph::progress_style(stdout, o.quiet)},
+                              .progress_style = graph::progress_style(stdout, quiet),
+                              .group = group.get()},
                              std::cout, {.episodes = d.augment_episodes, .ml_weight = o.augment_ml_weight});
-  for (std::size_t i = 0; i < summaries.size() && !o.quiet; ++i)
+  for (std::size_t i = 0; i < summaries.size() && !quiet; ++i)
     std::printf("done: stage S=%d, %lld iterations in %.1f s; best %s SR %.3f at iteration %lld\n",
                 lengths[i], summaries[i].iterations, summaries[i].seconds,
                 d.validation.empty() ? "-" : d.validation[0].name.c_str(), summaries[i].best_score,
@@ -407,6 +421,7 @@ void add_active_command(CLI::App& train) {
        "--variant", o->variant,
        "validation id rules: auto (mp when every path has 3 instructions, else envdrop) | mp | envdrop")
       ->check(CLI::IsMember({"auto", "mp", "envdrop"}));
+  add_data_parallel_options(*a, o->parallel);
   a->callback([o] { train_active(*o); });
 }
 
@@ -466,6 +481,9 @@ void add_train_command(CLI::App& app) {
        "--variant", o->variant,
        "validation id rules: auto (mp when every path has 3 instructions, else envdrop) | mp | envdrop")
       ->check(CLI::IsMember({"auto", "mp", "envdrop"}));
+  f->add_option("--dropout", o->dropout, "the follower's dropout (encoder, attention and decoder inputs)")
+      ->check(CLI::Range(0.0, 0.99));
+  add_data_parallel_options(*f, o->parallel);
   f->callback([o] { train_follower(*o); });
   add_active_command(*cmd);
   add_train_speaker_command(*cmd);

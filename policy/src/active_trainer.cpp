@@ -9,6 +9,7 @@
 #include "active_internal.hpp"
 #include "adam_state.hpp"
 #include "checkpoint.hpp"
+#include "data_parallel.hpp"
 #include "losses.hpp"
 #include "training_mode_scope.hpp"
 #include "training_progress.hpp"
@@ -362,17 +363,21 @@ IterationLosses ActiveTrainer::step() {
   auto& explorer = detail::ActiveAccess::explorer(*s.agent);
   const auto saved = s.progress;
   try {
+    detail::RankStep rank(process_group(), nav_options.seed, s.progress.iteration);
     const auto next = detail::next_iteration_batch(s.progress, s.train, s.augment, nav_options.batch,
                                                    nav_options.ml_weight);
-    const auto& batch = next.episodes;
+    const auto batch = rank.shard(next.episodes);
     const double ml_weight = next.ml_weight;
-    const detail::GeneratorStreamScope stream(s.progress.dropout_rng);
+    const detail::GeneratorStreamScope stream(rank.dropout_stream(s.progress.dropout_rng));
+    const detail::PaddedWidthScope padding(
+        detail::ActiveAccess::follower(*s.agent),
+        rank.max_over_ranks(detail::instruction_width(detail::ActiveAccess::follower(*s.agent), batch)));
     IterationLosses out;
     torch::Tensor loss = torch::zeros({});
     if (nav_options.feedback != Feedback::sample) {
       const detail::ActiveRecordingScope recording(*s.agent, s.recorder, true);
-      const auto [navigation, exploration] =
-          s.imitation(batch, ~detail::sampling_seed(nav_options.seed, s.progress.iteration));
+      const auto [navigation, exploration] = s.imitation(
+          batch, rank.sampling_seed(~detail::sampling_seed(nav_options.seed, s.progress.iteration)));
       out.imitation = navigation.item<double>();
       out.exploration_imitation = exploration.item<double>();
       loss =
@@ -380,8 +385,9 @@ IterationLosses ActiveTrainer::step() {
     }
     if (nav_options.feedback != Feedback::teacher) {
       const detail::ActiveRecordingScope recording(*s.agent, s.recorder, true);
-      const auto targets = s.rollout(batch, planners::Choice::sample, planners::Choice::sample,
-                                     detail::sampling_seed(nav_options.seed, s.progress.iteration));
+      const auto targets =
+          s.rollout(batch, planners::Choice::sample, planners::Choice::sample,
+                    rank.sampling_seed(detail::sampling_seed(nav_options.seed, s.progress.iteration)));
       const auto navigation = detail::a2c_loss(
           navigation_records(s.recorder), targets.navigation.steps, batch.size(),
           [&follower](const torch::Tensor& h) { return follower->value(h); }, nav_options.gamma,
@@ -394,11 +400,12 @@ IterationLosses ActiveTrainer::step() {
     }
     s.adam->zero_grad();
     loss.backward();
+    out.total = loss.item<double>();
+    rank.average(*s.adam, static_cast<double>(batch.size()), out);
     for (auto* module : std::initializer_list<torch::nn::Module*>{
              follower->encoder.get(), follower->decoder.get(), follower->critic.get(), explorer.get()})
       torch::nn::utils::clip_grad_norm_(module->parameters(), nav_options.gradient_clip);
     s.adam->step();
-    out.total = loss.item<double>();
     ++s.progress.iteration;
     return out;
   } catch (...) {
@@ -493,14 +500,17 @@ std::vector<RunSummary> run_curriculum(
     identity.raw("{").key("max_exploration_steps").num(length).raw(", ").key("start").str(start.string());
     identity.raw(", ").key("run").raw(run.identity).raw("}\n");
     stage.identity = identity.take();
-    if (!start.empty()) agent = ActiveAgent::load(start, encode);
+    // Ranks other than 0 have no folder: run_training hands them rank 0's state.
+    if (!start.empty() && (!run.group || run.group->rank() == 0)) agent = ActiveAgent::load(start, encode);
     if (run.progress_style != graph::ProgressStyle::quiet)
       progress << "curriculum stage S=" << length << " in " << stage.dir.string() << ", from "
                << (start.empty() ? std::string("the given agent") : start.string()) << "\n";
     options.max_exploration_steps = length;
     ActiveTrainer trainer(agent, scans, observations, train, options, augment);
     out.push_back(run_training(trainer, validation, validator, stage, progress));
-    start = stage.dir / (std::filesystem::exists(stage.dir / "best.pt") ? "best.pt" : "checkpoint.pt");
+    // A stage that validated wrote best.pt (its first validation is a best); the rule, not the folder,
+    // decides, so that every rank of a data-parallel run names the same start.
+    start = stage.dir / (!validation.empty() && run.iterations > 0 ? "best.pt" : "checkpoint.pt");
   }
   return out;
 }

@@ -1,5 +1,6 @@
 #include "checkpoint.hpp"
 
+#include <algorithm>
 #include <avln/graph/io.hpp>
 #include <avln/policy/checkpoint_kind.hpp>
 #include <avln/policy/error.hpp>
@@ -128,9 +129,50 @@ std::vector<std::string> CheckpointReader::tokens(const std::string& key) {
   return out;
 }
 
+std::vector<std::pair<std::string, torch::Tensor>> CheckpointReader::parameters() {
+  std::vector<std::pair<std::string, torch::Tensor>> out;
+  for (const auto& key : archive_.keys()) {
+    if (key.rfind("avln/", 0) == 0 || key.rfind("trainer/", 0) == 0) continue;
+    torch::Tensor value;
+    if (archive_.try_read(key, value)) out.emplace_back(key, value);
+  }
+  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  return out;
+}
+
 }  // namespace avln::policy::detail
 
 namespace avln::policy {
+
+ParameterComparison compare_parameters(const std::filesystem::path& a, const std::filesystem::path& b) {
+  detail::CheckpointReader ra(a, "");
+  detail::CheckpointReader rb(b, ra.string("avln/kind"));
+  const auto pa = ra.parameters(), pb = rb.parameters();
+  const auto missing = [](const std::string& in, const std::string& key, const std::string& other) {
+    return Error(in, "parameter " + key, "missing (" + other + " has it)");
+  };
+  ParameterComparison out;
+  std::size_t j = 0;
+  for (const auto& [key, x] : pa) {
+    if (j < pb.size() && pb[j].first < key) throw missing(ra.file(), pb[j].first, rb.file());
+    if (j == pb.size() || pb[j].first != key) throw missing(rb.file(), key, ra.file());
+    const auto& y = pb[j++].second;
+    if (x.sizes() != y.sizes())
+      throw Error(
+          rb.file(), "parameter " + key,
+          "shape " + c10::str(y.sizes()) + " differs from " + c10::str(x.sizes()) + " in " + ra.file());
+    const double d =
+        x.numel() ? (x.to(torch::kDouble) - y.to(torch::kDouble)).abs().max().item<double>() : 0.0;
+    ++out.parameters;
+    out.values += static_cast<std::size_t>(x.numel());
+    if (out.worst.empty() || d > out.max_abs) {
+      out.max_abs = d;
+      out.worst = key;
+    }
+  }
+  if (j < pb.size()) throw missing(ra.file(), pb[j].first, rb.file());
+  return out;
+}
 
 std::string checkpoint_kind(const std::filesystem::path& file) {
   return detail::CheckpointReader(file, "").string("avln/kind");

@@ -62,6 +62,8 @@ class CheckpointReader {
   void archive(const std::string& key, torch::serialize::InputArchive& value);
   // What CheckpointWriter::tokens wrote; throws policy::Error for text that is not newline-terminated.
   std::vector<std::string> tokens(const std::string& key);
+  // The model's parameters: every tensor entry outside "avln/" and "trainer/", by key.
+  std::vector<std::pair<std::string, torch::Tensor>> parameters();
 
  private:
   std::string file_;

@@ -7,6 +7,7 @@
 
 #include "adam_state.hpp"
 #include "checkpoint.hpp"
+#include "data_parallel.hpp"
 #include "speaker_internal.hpp"
 #include "training_mode_scope.hpp"
 #include "training_progress.hpp"
@@ -134,18 +135,22 @@ IterationLosses SpeakerTrainer::step() {
   auto& s = *state_;
   const auto saved = s.progress;
   try {
-    const auto episodes = s.progress.next_batch(s.train, s.options.batch);
+    detail::RankStep rank(process_group(), s.options.seed, s.progress.iteration);
+    const auto episodes = rank.shard(s.progress.next_batch(s.train, s.options.batch));
     const auto batch = speaker_batch(*s.speaker, *s.scans, *s.observations, episodes);
-    const detail::GeneratorStreamScope stream(s.progress.dropout_rng);
+    const detail::GeneratorStreamScope stream(rank.dropout_stream(s.progress.dropout_rng));
     const detail::TrainingModeScope training(*s.speaker, true);
     const auto loss = batch_loss(*s.speaker, batch);
     s.adam->zero_grad();
     loss.backward();
+    IterationLosses out;
+    out.imitation = out.total = loss.item<double>();
+    double words = 0;  // the loss is a mean over the target words
+    for (const auto& tokens : batch.tokens) words += static_cast<double>(tokens.size() - 1);
+    rank.average(*s.adam, words, out);
     torch::nn::utils::clip_grad_norm_(detail::speaker_net(*s.speaker)->parameters(), s.options.gradient_clip);
     s.adam->step();
     ++s.progress.iteration;
-    IterationLosses out;
-    out.imitation = out.total = loss.item<double>();
     return out;
   } catch (...) {
     s.progress = saved;

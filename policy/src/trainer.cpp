@@ -9,6 +9,7 @@
 
 #include "adam_state.hpp"
 #include "checkpoint.hpp"
+#include "data_parallel.hpp"
 #include "follower_internal.hpp"
 #include "losses.hpp"
 #include "speaker_internal.hpp"
@@ -152,9 +153,11 @@ IterationLosses FollowerTrainer::step() {
     ~ClearBatchMask() { follower.set_batch_mask({}); }
   } clear_mask{*s.follower};
   try {
+    detail::RankStep rank(process_group(), s.options.seed, s.progress.iteration);
     auto [batch, ml_weight, augmented] =
         detail::next_iteration_batch(s.progress, s.train, s.augment, s.options.batch, s.options.ml_weight);
-    const detail::GeneratorStreamScope stream(s.progress.dropout_rng);
+    batch = rank.shard(std::move(batch));
+    const detail::GeneratorStreamScope stream(rank.dropout_stream(s.progress.dropout_rng));
     if (augmented && s.augment.speaker.speaker) {  // on the fly: one mask for the speaker and the follower
       const auto drawn =
           detail::environment_mask(static_cast<std::int64_t>(s.follower->config().observations.visual_size()),
@@ -163,6 +166,8 @@ IterationLosses FollowerTrainer::step() {
       batch = back_translate(s.augment.speaker, *s.scans, batch, mask);
       s.follower->set_batch_mask(std::move(mask));
     }
+    const detail::PaddedWidthScope padding(
+        *s.follower, rank.max_over_ranks(detail::instruction_width(*s.follower, batch)));
     IterationLosses out;
     torch::Tensor loss = torch::zeros({});
     if (s.options.feedback != Feedback::sample) {
@@ -174,8 +179,9 @@ IterationLosses FollowerTrainer::step() {
     }
     if (s.options.feedback != Feedback::teacher) {
       const detail::RecordingScope recording(*s.follower, s.recorder, true);
-      const auto steps = s.rollout(batch, planners::Choice::sample,
-                                   detail::sampling_seed(s.options.seed, s.progress.iteration));
+      const auto steps =
+          s.rollout(batch, planners::Choice::sample,
+                    rank.sampling_seed(detail::sampling_seed(s.options.seed, s.progress.iteration)));
       const auto rl = detail::a2c_loss(
           s.recorder.steps, steps, batch.size(), [&net](const torch::Tensor& h) { return net->value(h); },
           s.options.gamma, s.options.entropy_weight);
@@ -184,11 +190,12 @@ IterationLosses FollowerTrainer::step() {
     }
     s.adam->zero_grad();
     loss.backward();
+    out.total = loss.item<double>();
+    rank.average(*s.adam, static_cast<double>(batch.size()), out);
     for (auto* module :
          std::initializer_list<torch::nn::Module*>{net->encoder.get(), net->decoder.get(), net->critic.get()})
       torch::nn::utils::clip_grad_norm_(module->parameters(), s.options.gradient_clip);
     s.adam->step();
-    out.total = loss.item<double>();
     ++s.progress.iteration;
     return out;
   } catch (...) {

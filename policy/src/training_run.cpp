@@ -1,4 +1,5 @@
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <avln/detail/json.hpp>
 #include <avln/graph/io.hpp>
@@ -71,33 +72,12 @@ void append_line(const fs::path& file, const std::string& line) {
   if (!out) throw Error(file.string(), "", "cannot append to the file");
 }
 
-}  // namespace
-
-std::vector<graph::EpisodeResult> run_follower(Follower& follower, const graph::ScanSet& scans,
-                                               const planners::ObservationSource& observations,
-                                               std::span<const graph::Episode> episodes, std::size_t batch,
-                                               int max_steps) {
-  const detail::TrainingModeScope evaluation(follower, false);
-  planners::Navigator nav(scans, follower, {.choice = planners::Choice::argmax, .max_steps = max_steps},
-                          &observations);
-  return nav.run_all(episodes, batch);
-}
-
-RunSummary run_training(NavigationTrainer& trainer, const std::vector<ValidationSet>& validation,
-                        const Validator& validator, const RunOptions& o, std::ostream& progress) {
-  const SetValidator metrics = [&](const ValidationSet& set) {
-    const auto score = validator(set, trainer.validate(set.episodes, o.validation_batch));
-    return std::vector<Metric>{{"success_rate", "SR", score.success_rate}, {"spl", "SPL", score.spl}};
-  };
-  return run_training(static_cast<Trainer&>(trainer), validation, metrics, o, progress);
-}
-
-RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& validation,
-                        const SetValidator& validator, const RunOptions& o, std::ostream& progress) {
+// Rank 0's (or a lone process's) start: the folder prepared, the trainer resumed from checkpoint.pt (the
+// log truncated to it, the best so far read back into `summary`) or the log of an overwritten run removed.
+void start_run(Trainer& trainer, const RunOptions& o, RunSummary& summary, std::ostream& progress) {
   prepare_dir(o);
   const auto checkpoint = o.dir / "checkpoint.pt";
   const auto best_file = o.dir / "best.json";
-  RunSummary summary;
   const auto log_file = o.dir / "log.jsonl";
   if (o.resume && !o.overwrite) {
     trainer.load_checkpoint(checkpoint);
@@ -124,6 +104,111 @@ RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& vali
   } else {
     fs::remove(log_file);
   }
+}
+
+// A file of this process's own in the system's temporary folder, removed on destruction.
+struct ScratchFile {
+  fs::path path = fs::temp_directory_path() / ("avln-rank-state-" + std::to_string(::getpid()) + ".pt");
+  ~ScratchFile() {
+    std::error_code ignored;
+    fs::remove(path, ignored);
+  }
+};
+
+// The start of a data-parallel run, on every rank: rank 0 (whose folder is ready and whose trainer is
+// resumed or fresh) sends "start", the run's identity and its trainer's state; the others check the
+// identity and load the state; every rank learns whether all could start. `failure` is rank 0's error
+// when its own start failed (sent instead of "start"). Throws policy::Error on the ranks that cannot start
+// and on every rank when one could not.
+void start_ranks(Trainer& trainer, const ProcessGroup& group, const RunOptions& o,
+                 const std::string& failure) {
+  const int rank = group.rank();
+  const std::string status =
+      group.broadcast(failure.empty() ? "start" : "error " + failure, "the start of the run");
+  if (rank == 0 && !failure.empty()) return;  // the caller rethrows its error
+  if (status != "start")
+    throw Error(o.dir.string(), "rank " + std::to_string(rank),
+                "rank 0 could not start: " + status.substr(6));
+  const std::string identity = group.broadcast(o.identity, "the run's identity");
+  std::string state;
+  ScratchFile scratch;
+  if (rank == 0) {
+    trainer.save_checkpoint(scratch.path);
+    state = graph::read_text_file(scratch.path);
+  }
+  state = group.broadcast(state, "rank 0's model and optimizer state");
+  std::string why;
+  if (rank != 0 && identity != o.identity)
+    why = "was started with another run than rank 0's (data, model or options differ)";
+  if (rank != 0 && why.empty()) {
+    try {
+      graph::write_text_file_atomic(scratch.path, state);
+      trainer.load_checkpoint(scratch.path);
+    } catch (const std::exception& e) {
+      why = std::string("cannot take rank 0's state: ") + e.what();
+    }
+  }
+  std::vector<double> failed(static_cast<std::size_t>(group.size()), 0.0);
+  failed[static_cast<std::size_t>(rank)] = why.empty() ? 0.0 : 1.0;
+  group.sum(failed, "the start check");
+  if (!why.empty()) throw Error(o.dir.string(), "rank " + std::to_string(rank), why);
+  std::string ranks;
+  for (std::size_t r = 0; r < failed.size(); ++r)
+    if (failed[r] > 0) ranks += (ranks.empty() ? "" : ", ") + std::to_string(r);
+  if (!ranks.empty())
+    throw Error(o.dir.string(), "rank " + std::to_string(rank),
+                "rank(s) " + ranks + " could not start the run (see their errors)");
+}
+
+// A rank other than 0: rank 0's state, then the steps in step with it; no file of the run is touched.
+RunSummary follow_rank_0(Trainer& trainer, const ProcessGroup& group, const RunOptions& o) {
+  start_ranks(trainer, group, o, "");
+  const auto start = std::chrono::steady_clock::now();
+  while (trainer.iteration() < o.iterations) trainer.step();
+  group.barrier("the end of the run");
+  RunSummary summary;
+  summary.iterations = trainer.iteration();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace
+
+std::vector<graph::EpisodeResult> run_follower(Follower& follower, const graph::ScanSet& scans,
+                                               const planners::ObservationSource& observations,
+                                               std::span<const graph::Episode> episodes, std::size_t batch,
+                                               int max_steps) {
+  const detail::TrainingModeScope evaluation(follower, false);
+  planners::Navigator nav(scans, follower, {.choice = planners::Choice::argmax, .max_steps = max_steps},
+                          &observations);
+  return nav.run_all(episodes, batch);
+}
+
+RunSummary run_training(NavigationTrainer& trainer, const std::vector<ValidationSet>& validation,
+                        const Validator& validator, const RunOptions& o, std::ostream& progress) {
+  const SetValidator metrics = [&](const ValidationSet& set) {
+    const auto score = validator(set, trainer.validate(set.episodes, o.validation_batch));
+    return std::vector<Metric>{{"success_rate", "SR", score.success_rate}, {"spl", "SPL", score.spl}};
+  };
+  return run_training(static_cast<Trainer&>(trainer), validation, metrics, o, progress);
+}
+
+RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& validation,
+                        const SetValidator& validator, const RunOptions& o, std::ostream& progress) {
+  const ProcessGroup* group = o.group && o.group->size() > 1 ? o.group : nullptr;
+  trainer.set_process_group(group);
+  if (group && group->rank() != 0) return follow_rank_0(trainer, *group, o);
+  const auto checkpoint = o.dir / "checkpoint.pt";
+  const auto best_file = o.dir / "best.json";
+  RunSummary summary;
+  const auto log_file = o.dir / "log.jsonl";
+  try {
+    start_run(trainer, o, summary, progress);
+  } catch (const std::exception& e) {
+    if (group) start_ranks(trainer, *group, o, e.what());
+    throw;
+  }
+  if (group) start_ranks(trainer, *group, o, "");
   const auto start = std::chrono::steady_clock::now();
   auto last_report = start;
   long long reported_at = trainer.iteration();
@@ -201,6 +286,7 @@ RunSummary run_training(Trainer& trainer, const std::vector<ValidationSet>& vali
     last_report = std::chrono::steady_clock::now();
   }
   trainer.save_checkpoint(checkpoint);
+  if (group) group->barrier("the end of the run");
   display.finish();
   summary.iterations = trainer.iteration();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -59,6 +59,8 @@ struct avln::EnumNames<avln::policy::RewardKind> {
 
 namespace avln::policy {
 
+class ProcessGroup;
+
 // Default learning rate of the library and of `avln train follower --lr`: 1e-3, what the small
 // followers trained on CPUs here use (EnvDrop's 1e-4 suits its 512-unit GPU models and long runs).
 inline constexpr double kDefaultLearningRate = 3e-4;  // 1e-3 until the observation ablation (docs/results.md)
@@ -107,6 +109,15 @@ class Trainer {
   virtual void load_checkpoint(const std::filesystem::path& file) = 0;
   // The model alone, as its own load() reads it (a run's best.pt).
   virtual void save_model(const std::filesystem::path& file) const = 0;
+
+  // Data-parallel training (process_group.hpp): each step trains this rank's shard of the batch and
+  // averages the gradients over the group before the optimizer step; null (the default) trains alone.
+  // run_training sets it from RunOptions::group. The group must outlive the trainer's steps.
+  void set_process_group(const ProcessGroup* group) noexcept { group_ = group; }
+  const ProcessGroup* process_group() const noexcept { return group_; }
+
+ private:
+  const ProcessGroup* group_ = nullptr;
 };
 
 // A trainer of a navigating model, validated by the argmax trajectories it walks.

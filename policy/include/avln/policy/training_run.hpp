@@ -13,6 +13,7 @@
 #include <avln/graph/data/dataset.hpp>
 #include <avln/graph/data/trajectory.hpp>
 #include <avln/graph/progress.hpp>
+#include <avln/policy/process_group.hpp>
 #include <avln/policy/trainer.hpp>
 #include <filesystem>
 #include <functional>
@@ -55,6 +56,11 @@ struct RunOptions {
   std::string identity;  // JSON naming what defines the run (data, model, options), kept as run.json
   // How `progress` shows the reports: log lines, one line rewritten in place (a terminal), or nothing.
   graph::ProgressStyle progress_style = graph::ProgressStyle::log;
+  // Data-parallel training (process_group.hpp); null: this process alone. Rank 0 does all of the above;
+  // the other ranks touch no file of the folder: they take rank 0's model, optimizer and data order at
+  // the start (resumed or not), check that they were started with the same identity, and train their
+  // shards in step with rank 0.
+  const ProcessGroup* group = nullptr;
 };
 
 struct RunSummary {

@@ -1,0 +1,99 @@
+// RankStep: shards, per-rank random streams and the weighted gradient average of data-parallel training.
+#include "data_parallel.hpp"
+
+#include <algorithm>
+#include <avln/policy/error.hpp>
+
+#include "torch_modules.hpp"
+
+namespace avln::policy::detail {
+namespace {
+
+std::uint64_t mix(std::uint64_t x) {  // splitmix64's finaliser
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+RankStep::RankStep(const ProcessGroup* group, std::uint64_t seed, long long iteration)
+    : group_(group && group->size() > 1 ? group : nullptr), seed_(seed), iteration_(iteration) {}
+
+void RankStep::check_batch(std::size_t size) const {
+  if (size < static_cast<std::size_t>(group_->size()))
+    throw Error("", "batch",
+                std::to_string(size) + " episodes cannot be shared by " + std::to_string(group_->size()) +
+                    " ranks (each needs at least one)");
+}
+
+std::int64_t RankStep::max_over_ranks(std::int64_t value) const {
+  if (!group_) return value;
+  std::vector<double> values(static_cast<std::size_t>(group_->size()), 0.0);
+  values[static_cast<std::size_t>(group_->rank())] = static_cast<double>(value);
+  group_->sum(values, "the batch width of iteration " + std::to_string(iteration_ + 1));
+  return static_cast<std::int64_t>(*std::max_element(values.begin(), values.end()));
+}
+
+std::uint64_t RankStep::sampling_seed(std::uint64_t seed) const noexcept {
+  if (!group_ || group_->rank() == 0) return seed;
+  return seed ^ mix(static_cast<std::uint64_t>(group_->rank()));
+}
+
+torch::Tensor& RankStep::dropout_stream(torch::Tensor& trainer_stream) {
+  if (!group_ || group_->rank() == 0) return trainer_stream;
+  rank_stream_ = seeded_generator_state(mix(mix(seed_ ^ mix(static_cast<std::uint64_t>(iteration_))) +
+                                            static_cast<std::uint64_t>(group_->rank())));
+  return rank_stream_;
+}
+
+void RankStep::average(const torch::optim::Optimizer& optimizer, double weight,
+                       IterationLosses& losses) const {
+  if (!group_) return;
+  std::vector<torch::Tensor> parameters;
+  for (const auto& group : optimizer.param_groups())
+    parameters.insert(parameters.end(), group.params().begin(), group.params().end());
+  // One buffer: weight * gradient of each parameter (0 where it has none), one "has a gradient" flag
+  // per parameter, weight * each loss, the weight.
+  double* loss_fields[] = {&losses.imitation, &losses.a2c, &losses.total, &losses.exploration_imitation,
+                           &losses.exploration_a2c};
+  std::int64_t elements = 0;
+  for (const auto& p : parameters) elements += p.numel();
+  const auto count = static_cast<std::int64_t>(parameters.size());
+  auto buffer = torch::zeros({elements + count + 5 + 1}, torch::kFloat);
+  std::int64_t at = 0;
+  for (std::int64_t i = 0; i < count; ++i) {
+    const auto& p = parameters[static_cast<std::size_t>(i)];
+    if (p.grad().defined()) {
+      buffer.narrow(0, at, p.numel()).copy_(p.grad().reshape(-1)).mul_(weight);
+      buffer[elements + i] = 1.0;
+    }
+    at += p.numel();
+  }
+  for (std::size_t k = 0; k < 5; ++k)
+    buffer[elements + count + static_cast<std::int64_t>(k)] = *loss_fields[k] * weight;
+  buffer[elements + count + 5] = weight;
+  ProcessGroupAccess::sum(*group_, buffer,
+                          "the gradient all-reduce of iteration " + std::to_string(iteration_ + 1));
+  const auto* sums = buffer.data_ptr<float>();
+  const double total = sums[elements + count + 5];
+  if (!(total > 0))
+    throw Error("", "gradient all-reduce", "the ranks' weights sum to " + std::to_string(total));
+  at = 0;
+  for (std::int64_t i = 0; i < count; ++i) {
+    auto p = parameters[static_cast<std::size_t>(i)];
+    if (sums[elements + i] > 0) {
+      auto average = buffer.narrow(0, at, p.numel()).view(p.sizes()).div(total);
+      if (p.grad().defined())
+        p.mutable_grad().copy_(average);
+      else
+        p.mutable_grad() = average.to(p.scalar_type());
+    }
+    at += p.numel();
+  }
+  for (std::size_t k = 0; k < 5; ++k)
+    *loss_fields[k] = sums[elements + count + static_cast<std::int64_t>(k)] / total;
+}
+
+}  // namespace avln::policy::detail
