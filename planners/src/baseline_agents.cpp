@@ -45,10 +45,15 @@ graph::Trajectory RandomAgent::run(const graph::DiscreteMotion& sim, graph::Vert
   return trajectory;
 }
 
+void RandomAgent::skip(std::size_t episodes) {
+  for (std::size_t k = 0; k < episodes; ++k) graph::uniform_int(rng_, -11, 0);
+}
+
 std::vector<graph::EpisodeResult> run_baseline(BaselineKind kind, const graph::ScanSet& scans,
                                                const std::vector<graph::Episode>& episodes,
-                                               std::uint64_t seed) {
+                                               std::uint64_t seed, std::size_t preceding) {
   RandomAgent random(seed);
+  if (kind == BaselineKind::random) random.skip(preceding);
   std::vector<graph::EpisodeResult> results;
   results.reserve(episodes.size());
   for (const graph::Episode& episode : episodes) {

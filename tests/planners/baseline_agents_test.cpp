@@ -146,6 +146,25 @@ TEST(BaselineAgents, RandomAgentIsDeterministicPerSeed) {
   EXPECT_GT(differ, 50u);
 }
 
+TEST(BaselineAgents, RandomAgentOnAPartAfterSkippingIsTheWholeRunsPart) {
+  AVLN_REQUIRE_DATA();
+  const auto& scans = avln::test::real_scans();
+  const std::vector<avln::graph::Episode> some(val_seen().begin(), val_seen().begin() + 100);
+  const std::vector<avln::graph::Episode> tail(some.begin() + 37, some.end());
+  const auto whole = run_baseline(BaselineKind::random, scans, some, 7);
+  const auto part = run_baseline(BaselineKind::random, scans, tail, 7, 37);
+  ASSERT_EQ(part.size(), tail.size());
+  for (std::size_t i = 0; i < part.size(); ++i) {
+    EXPECT_EQ(part[i].instr_id, whole[37 + i].instr_id);
+    EXPECT_EQ(part[i].trajectory, whole[37 + i].trajectory) << i;
+  }
+  // Without the skip the part's draws start over.
+  const auto fresh = run_baseline(BaselineKind::random, scans, tail, 7);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < part.size(); ++i) differ += fresh[i].trajectory != part[i].trajectory ? 1 : 0;
+  EXPECT_GT(differ, 20u);
+}
+
 TEST(BaselineAgents, RandomAgentTurnsWhenNothingIsNavigable) {
   // Viewpoint 0's only neighbour is straight behind the start heading until the agent has turned.
   const auto scan = avln::test::synthetic_scan({{0, 0, 0}, {0, -1, 0}}, {{0, 1}});

@@ -52,6 +52,9 @@ class RandomAgent {
  public:
   explicit RandomAgent(std::uint64_t seed) : rng_(seed) {}
   graph::Trajectory run(const graph::DiscreteMotion& sim, graph::VertexId start, double heading);
+  // Draws what run() would draw for `episodes` episodes (one counter each), so that the next run() is
+  // the one a run over those episodes first would give.
+  void skip(std::size_t episodes);
 
   static constexpr int kMaxPrimitives = 30;
   static constexpr int kMaxMoves = 5;
@@ -61,10 +64,11 @@ class RandomAgent {
 };
 
 // Runs one agent over `episodes` in order (the random agent draws from one generator seeded with
-// `seed`, episode after episode). Throws graph::Error / planners::Error naming the scan, episode or
-// viewpoint on bad input.
+// `seed`, episode after episode, after skipping the draws of `preceding` episodes: a part of a list
+// that starts at index `preceding` gets the trajectories of the whole list's run). Throws graph::Error
+// / planners::Error naming the scan, episode or viewpoint on bad input.
 std::vector<graph::EpisodeResult> run_baseline(BaselineKind kind, const graph::ScanSet& scans,
                                                const std::vector<graph::Episode>& episodes,
-                                               std::uint64_t seed);
+                                               std::uint64_t seed, std::size_t preceding = 0);
 
 }  // namespace avln::planners
