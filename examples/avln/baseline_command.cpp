@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "input_folder.hpp"
 #include "output_path.hpp"
+#include "shard.hpp"
 
 namespace avln::cli {
 namespace {
@@ -20,16 +21,22 @@ struct BaselineOptions {
   std::string out;
   std::uint64_t seed = 1;
   bool overwrite = false;
+  std::string shard;  // "I/N" (shard.hpp); empty: every episode
 };
 
 void run_baseline_command(const BaselineOptions& o) {
   const auto kind = planners::parse_baseline_kind(o.agent);
+  const auto shard = o.shard.empty() ? std::nullopt : std::optional<Shard>(parse_shard(o.shard));
   refuse_existing_output(o.out, o.overwrite, "--out");
   require_folder(o.connectivity, "--connectivity");
   const auto dataset = graph::Dataset::load(o.episodes);
   const auto scans = graph::ScanSet::load(o.connectivity, dataset.scans());
   dataset.validate(scans);
-  const auto results = planners::run_baseline(kind, scans, dataset.episodes(), o.seed);
+  const auto part = shard_episodes(dataset, shard, o.episodes);
+  if (shard) std::printf("%s\n", shard_line(*shard, dataset, part).c_str());
+  // The random agent skips the draws of the episodes before the shard: its trajectories are the
+  // unsharded run's.
+  const auto results = planners::run_baseline(kind, scans, part.episodes, o.seed, part.first);
   evaluation::write_results(o.out, results);
   std::printf("%s agent: %zu trajectories written to %s\n", o.agent.c_str(), results.size(), o.out.c_str());
 }
@@ -46,6 +53,10 @@ void add_baseline_command(CLI::App& app) {
   cmd->add_option("--out", options->out, "results file to write (.gz compresses)")->required();
   cmd->add_flag("--overwrite", options->overwrite, "replace an existing output");
   cmd->add_option("--seed", options->seed, "seed of the random agent");
+  cmd->add_option("--shard", options->shard,
+                  "only shard I of N (I from 1), split as avln run --shard splits (contiguous blocks "
+                  "of paths in file order); the random agent's shards are the unsharded run's trajectories")
+      ->type_name("I/N");
   cmd->callback([options] { run_baseline_command(*options); });
 }
 

@@ -52,6 +52,7 @@ struct RunCliOptions {
   int max_steps = 35;
   std::string variant = "auto";  // or "mp" / "envdrop": the evaluation id rules of the summary
   bool overwrite = false;        // replace existing --out / --stats files
+  std::string shard;             // "I/N": only that shard of the episodes (shard.hpp); empty: all
   // Exploration (planners::ActiveNavigator); empty: the plain navigator.
   std::string explore;
   int explore_steps = 4;

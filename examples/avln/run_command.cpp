@@ -30,6 +30,7 @@
 #include "follower_jobs.hpp"
 #include "learned_commands.hpp"
 #include "output_path.hpp"
+#include "shard.hpp"
 
 namespace avln::cli {
 namespace {
@@ -230,6 +231,13 @@ std::vector<graph::EpisodeResult> run_beam(const BeamSetup& setup, const graph::
 }  // namespace
 
 std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
+  std::optional<Shard> shard;
+  if (!o.shard.empty()) {
+    shard = parse_shard(o.shard);
+    if (!o.stats.empty())
+      throw policy::Error("", "--stats",
+                          "the exploration statistics are the whole episode list's; run without --shard");
+  }
   refuse_existing_output(o.out, o.overwrite, "--out");
   refuse_existing_output(o.stats, o.overwrite, "--stats");
   refuse_existing_output(o.candidates_out, o.overwrite, "--candidates-out");
@@ -241,6 +249,10 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
   const auto active = active_options(o, active_checkpoint);
   const std::filesystem::path data = o.data;
   const auto dataset = graph::Dataset::load(o.episodes);
+  // The shard's episodes; the whole file is still loaded and checked, so that every shard refuses a
+  // bad file alike.
+  const auto part = shard_episodes(dataset, shard, o.episodes);
+  const std::span<const graph::Episode> episodes = part.episodes;
   auto scan_names = dataset.scans();
   if (!o.alpha_from.empty())
     for (const auto& name : graph::Dataset::load(o.alpha_from).scans())
@@ -256,6 +268,7 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
   if (observations.features->feature_size() != model.config().feature_size)
     throw policy::Error(o.checkpoint, "observations", "feature size differs from the checkpoint's");
   policy::check_observations(scans, *observations.features, dataset.episodes(), o.episodes);
+  if (shard) std::printf("%s\n", shard_line(*shard, dataset, part).c_str());
   const auto start = std::chrono::steady_clock::now();
   std::vector<graph::EpisodeResult> results;
   std::optional<planners::ExplorationStats> stats;
@@ -279,11 +292,11 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
       w.raw("}\n");
       graph::write_text_file_atomic(o.alpha_out, w.take());
     }
-    results = run_beam(setup, scans, *observations.features, dataset.episodes(), o,
-                       speaker ? &*speaker : nullptr, alpha, beam_line);
+    results = run_beam(setup, scans, *observations.features, episodes, o, speaker ? &*speaker : nullptr,
+                       alpha, beam_line);
   } else if (!active) {
-    results = policy::run_follower(*model.follower, scans, *observations.features, dataset.episodes(),
-                                   o.batch, o.max_steps);
+    results =
+        policy::run_follower(*model.follower, scans, *observations.features, episodes, o.batch, o.max_steps);
   } else {
     if (model.agent) model.agent->set_training(false);
     if (model.follower) model.follower->set_training(false);
@@ -292,9 +305,9 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
     planners::ExplorationPolicy& explorer =
         model.agent ? static_cast<planners::ExplorationPolicy&>(*model.agent) : *lookahead;
     planners::ActiveNavigator nav(scans, model.scorer(), explorer, *active, observations.features.get());
-    const auto runs = nav.run_all(dataset.episodes(), o.batch);
+    const auto runs = nav.run_all(episodes, o.batch);
     for (const auto& run : runs) results.push_back(run.result);
-    stats = planners::exploration_stats(runs, dataset.episodes(), scans);
+    stats = planners::exploration_stats(runs, episodes, scans);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   evaluation::write_results(o.out, results);
@@ -306,7 +319,8 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
     if (!o.stats.empty()) graph::write_text_file_atomic(o.stats, stats->to_json() + "\n");
   }
   if (goals) {
-    const evaluation::Evaluator ev(scans, dataset.episodes(), {.variant = variant});
+    // The variant is the whole file's, so that every shard's summary follows the same id rules.
+    const evaluation::Evaluator ev(scans, part.episodes, {.variant = variant});
     const auto s = ev.evaluate(results, o.out).summary;
     std::printf("SR %.4f  SPL %.4f  NE %.3f  TL %.3f  OSR %.4f (%s rules, %zu scored)\n", s.success_rate,
                 s.spl, s.nav_error, s.length, s.oracle_success_rate,
@@ -326,6 +340,12 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--episodes", o->episodes, "R2R-format file")->required();
   cmd->add_option("--out", o->out, "results JSON (official format)")->required();
   cmd->add_flag("--overwrite", o->overwrite, "replace existing --out and --stats files");
+  cmd->add_option("--shard", o->shard,
+                  "run only shard I of N (I from 1): contiguous blocks of the file's paths, each with "
+                  "all its instructions, in file order, the first P mod N blocks one path longer (P paths, "
+                  "N <= P); the N results files together are the unsharded run's (avln eval takes them "
+                  "together); not with --stats")
+      ->type_name("I/N");
   cmd->add_option("--batch", o->batch, "episodes per lock-step batch")->check(CLI::PositiveNumber);
   cmd->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
   cmd->add_option("--max-steps", o->max_steps, "moves per episode");
@@ -358,7 +378,8 @@ void add_run_command(CLI::App& app) {
                   "log-probability");
   auto* alpha = cmd->add_option("--alpha", o->alpha, "speaker weight in [0, 1] (default 0.5)");
   cmd->add_option("--alpha-from", o->alpha_from,
-                  "R2R-format validation file: the alpha of best SR there (0..1 by 0.01)");
+                  "R2R-format validation file: the alpha of best SR there (0..1 by 0.01); with --shard "
+                  "every shard sweeps the whole file (the same alpha)");
   cmd->add_option("--alpha-out", o->alpha_out, "write the alpha used (JSON)");
   cmd->callback([o, beam, alpha] {
     o->beam_given = beam->count() > 0;
