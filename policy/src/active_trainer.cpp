@@ -369,9 +369,6 @@ IterationLosses ActiveTrainer::step() {
     const auto batch = rank.shard(next.episodes);
     const double ml_weight = next.ml_weight;
     const detail::GeneratorStreamScope stream(rank.dropout_stream(s.progress.dropout_rng));
-    const detail::PaddedWidthScope padding(
-        detail::ActiveAccess::follower(*s.agent),
-        rank.max_over_ranks(detail::instruction_width(detail::ActiveAccess::follower(*s.agent), batch)));
     IterationLosses out;
     torch::Tensor loss = torch::zeros({});
     if (nav_options.feedback != Feedback::sample) {

@@ -28,14 +28,6 @@ void RankStep::check_batch(std::size_t size) const {
                     " ranks (each needs at least one)");
 }
 
-std::int64_t RankStep::max_over_ranks(std::int64_t value) const {
-  if (!group_) return value;
-  std::vector<double> values(static_cast<std::size_t>(group_->size()), 0.0);
-  values[static_cast<std::size_t>(group_->rank())] = static_cast<double>(value);
-  group_->sum(values, "the batch width of iteration " + std::to_string(iteration_ + 1));
-  return static_cast<std::int64_t>(*std::max_element(values.begin(), values.end()));
-}
-
 std::uint64_t RankStep::sampling_seed(std::uint64_t seed) const noexcept {
   if (!group_ || group_->rank() == 0) return seed;
   return seed ^ mix(static_cast<std::uint64_t>(group_->rank()));

@@ -2,9 +2,7 @@
 // without one): its shard of the global batch, its sampling seeds and dropout stream, and the
 // weighted average of the gradients and losses over the ranks before the optimizer step.
 // Usage: const detail::RankStep rank(group, options.seed, progress.iteration);
-//        batch = rank.shard(std::move(batch));
-//        PaddedWidthScope pad(follower, rank.max_over_ranks(instruction_width(follower, batch)));
-//        ...  loss.backward();
+//        batch = rank.shard(std::move(batch));  ...  loss.backward();
 //        rank.average(adam, batch.size(), losses);  clip;  adam.step();
 #pragma once
 
@@ -38,8 +36,6 @@ class RankStep {
     return {std::make_move_iterator(batch.begin() + static_cast<std::ptrdiff_t>(first)),
             std::make_move_iterator(batch.begin() + static_cast<std::ptrdiff_t>(last))};
   }
-  // The largest `value` over the ranks (`value` itself without a group).
-  std::int64_t max_over_ranks(std::int64_t value) const;
   // The seed of this rank's sampled rollouts: `seed` on rank 0 (and alone), another stream elsewhere.
   std::uint64_t sampling_seed(std::uint64_t seed) const noexcept;
   // The generator stream dropout draws from in this step: the trainer's own (checkpointed) stream on

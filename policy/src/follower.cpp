@@ -17,7 +17,8 @@ FollowerNetImpl::FollowerNetImpl(const FollowerConfig& c) {
                                            .vocabulary_size = static_cast<std::int64_t>(c.vocabulary.size()),
                                            .word_embedding = c.word_embedding,
                                            .hidden = c.hidden,
-                                           .dropout = c.dropout}));
+                                           .dropout = c.dropout,
+                                           .max_length = c.max_instruction_length}));
   views = register_module("views", ViewEncoder(c.observations, c.vocabulary, c.word_embedding));
   decoder = register_module("decoder", AttentionDecoder(decoder_options(c)));
   critic = register_module(
@@ -233,44 +234,18 @@ Follower Follower::load(const std::filesystem::path& file, InstructionEncoder en
 
 namespace detail {
 
-namespace {
-
-// The instruction's token ids as the follower reads them (truncated) and their count before padding.
-std::pair<std::vector<std::int64_t>, std::int64_t> encoded_instruction(const Follower::Impl& m,
-                                                                       const graph::Episode& episode) {
-  auto ids = m.encode(episode.instruction);
-  if (ids.size() > static_cast<std::size_t>(m.config.max_instruction_length))
-    ids.resize(m.config.max_instruction_length);
-  std::int64_t length = 0;
-  while (length < static_cast<std::int64_t>(ids.size()) && ids[length] != 0) ++length;
-  return {std::move(ids), length};
-}
-
-}  // namespace
-
-std::int64_t instruction_width(const Follower& follower, std::span<const graph::Episode> episodes) {
-  std::int64_t width = 1;
-  for (const auto& episode : episodes)
-    width = std::max(width, encoded_instruction(FollowerAccess::impl(follower), episode).second);
-  return width;
-}
-
-PaddedWidthScope::PaddedWidthScope(Follower& follower, std::int64_t width)
-    : impl_(FollowerAccess::state(follower)), saved_(impl_.padded_width) {
-  impl_.padded_width = width;
-}
-
-PaddedWidthScope::~PaddedWidthScope() { impl_.padded_width = saved_; }
-
 void begin_batch(Follower::Impl& m, std::span<const graph::Episode> episodes, bool keep_graph) {
   const auto vocab = static_cast<std::int64_t>(m.config.vocabulary.size());
   std::vector<std::vector<std::int64_t>> encoded;
   std::vector<std::int64_t> lengths;
-  std::int64_t width =
-      std::min<std::int64_t>(std::max<std::int64_t>(m.padded_width, 1), m.config.max_instruction_length);
+  std::int64_t width = 1;
   m.instr_ids.clear();
   for (const auto& episode : episodes) {
-    auto [ids, length] = encoded_instruction(m, episode);
+    auto ids = m.encode(episode.instruction);
+    if (ids.size() > static_cast<std::size_t>(m.config.max_instruction_length))
+      ids.resize(m.config.max_instruction_length);
+    std::int64_t length = 0;
+    while (length < static_cast<std::int64_t>(ids.size()) && ids[length] != 0) ++length;
     if (length < 3) throw Error("", item_of(&episode), "the instruction encodes to fewer than 3 tokens");
     for (auto id : ids)
       if (id < 0 || id >= vocab)

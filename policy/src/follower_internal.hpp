@@ -113,31 +113,6 @@ struct Follower::Impl {
   std::vector<std::string> instr_ids;
   std::map<std::string, torch::Tensor> environment_masks;  // per scan; training with environment_dropout
   torch::Tensor batch_mask;                                // Follower::set_batch_mask's, or undefined
-  // begin_batch pads the instructions to at least this many tokens (PaddedWidthScope).
-  std::int64_t padded_width = 0;
 };
-
-namespace detail {
-
-// The token count of the longest instruction of `episodes` as begin_batch encodes them (truncated to
-// max_instruction_length), which is the width it pads the batch to.
-std::int64_t instruction_width(const Follower& follower, std::span<const graph::Episode> episodes);
-
-// While alive, the follower's batches are padded to at least `width` tokens. The max-pooled initial
-// state sees the padding zeros (docs/agent.md 1.2), so an episode's rollout depends on the width of its
-// batch: a data-parallel rank pads its shard to the width of the whole batch, as one process would.
-class PaddedWidthScope {
- public:
-  PaddedWidthScope(Follower& follower, std::int64_t width);
-  ~PaddedWidthScope();
-  PaddedWidthScope(const PaddedWidthScope&) = delete;
-  PaddedWidthScope& operator=(const PaddedWidthScope&) = delete;
-
- private:
-  Follower::Impl& impl_;
-  std::int64_t saved_;
-};
-
-}  // namespace detail
 
 }  // namespace avln::policy

@@ -36,6 +36,7 @@ InstructionEncoderModuleImpl::InstructionEncoderModuleImpl(const InstructionEnco
           torch::nn::LSTMOptions(o.word_embedding, o.hidden / 2).bidirectional(true).batch_first(true)));
   encoder2decoder = register_module("encoder2decoder", torch::nn::Linear(o.hidden, o.hidden));
   drop = register_module("drop", torch::nn::Dropout(o.dropout));
+  max_length = o.max_length;
 }
 
 std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> InstructionEncoderModuleImpl::forward(
@@ -46,9 +47,13 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> InstructionEncoderModule
   auto [output, state] = lstm->forward_with_packed_input(packed);
   auto ctx = std::get<0>(
       torch::nn::utils::rnn::pad_packed_sequence(output, /*batch_first=*/true, 0.0, tokens.size(1)));
-  const auto& cell = std::get<1>(state);                            // 2 x B x H/2: forward, backward
-  auto c0 = torch::cat({cell[1], cell[0]}, 1);                      // backward half first
-  auto h0 = torch::tanh(encoder2decoder(std::get<0>(ctx.max(1))));  // max over the padded length
+  const auto& cell = std::get<1>(state);        // 2 x B x H/2: forward, backward
+  auto c0 = torch::cat({cell[1], cell[0]}, 1);  // backward half first
+  // The rows shorter than the batch's width already have their padding zeros in ctx; the others
+  // shorter than max_length get theirs here.
+  const auto padded = lengths.lt(max_length).unsqueeze(1);
+  const auto pooled = std::get<0>(ctx.max(1));
+  auto h0 = torch::tanh(encoder2decoder(torch::where(padded, pooled.clamp_min(0), pooled)));
   return {drop(ctx), h0, c0};
 }
 

@@ -30,19 +30,22 @@ struct InstructionEncoderOptions {
   int word_embedding = 128;
   int hidden = 256;  // each direction has hidden / 2
   double dropout = 0.5;
+  std::int64_t max_length = 80;  // the longest instruction (tokens); shorter ones count as padded
 };
 
 // Embedding (pad id 0) -> BiLSTM -> the context rows and the decoder's initial state.
 struct InstructionEncoderModuleImpl : torch::nn::Module {
   explicit InstructionEncoderModuleImpl(const InstructionEncoderOptions& o);
-  // tokens B x L (0 = pad), lengths B. Returns ctx (B x L x H, dropped out), h~0 = tanh(W max_L ctx),
-  // c0 = [backward cell; forward cell].
+  // tokens B x L (0 = pad), lengths B. Returns ctx (B x L x H, dropped out), h~0 = tanh(W max_L ctx)
+  // where the maximum takes a padding zero for every instruction shorter than max_length, whatever the
+  // batch's L (so that no episode depends on its batch), c0 = [backward cell; forward cell].
   std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> forward(const torch::Tensor& tokens,
                                                                   const torch::Tensor& lengths);
   torch::nn::Embedding embedding{nullptr};
   torch::nn::LSTM lstm{nullptr};
   torch::nn::Linear encoder2decoder{nullptr};
   torch::nn::Dropout drop{nullptr};
+  std::int64_t max_length = 80;
 };
 TORCH_MODULE(InstructionEncoderModule);
 

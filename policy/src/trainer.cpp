@@ -166,8 +166,6 @@ IterationLosses FollowerTrainer::step() {
       batch = back_translate(s.augment.speaker, *s.scans, batch, mask);
       s.follower->set_batch_mask(std::move(mask));
     }
-    const detail::PaddedWidthScope padding(
-        *s.follower, rank.max_over_ranks(detail::instruction_width(*s.follower, batch)));
     IterationLosses out;
     torch::Tensor loss = torch::zeros({});
     if (s.options.feedback != Feedback::sample) {

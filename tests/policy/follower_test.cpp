@@ -62,6 +62,23 @@ TEST(Follower, CandidatePaddingOfOtherEpisodesDoesNotChangeLogits) {
     EXPECT_TRUE(alone.logits.at(0)[t].isApprox(batch.logits.at(0)[t], 1e-5f)) << "step " << t;
 }
 
+TEST(Follower, AnEpisodesLogitsDoNotDependOnTheInstructionsOfItsBatch) {
+  // Alone, the episode's instruction is its batch's widest (no padding); in the batch, another one is
+  // longer. The max-pooled initial state takes a padding zero either way (docs/agent.md 1.2), so the
+  // rollout is the same: evaluation does not depend on --batch or --shard, nor a data-parallel rank's
+  // shard on the other ranks' episodes.
+  const auto& w = test::policy_world();
+  auto f = test::small_follower(w);
+  auto episodes = test::episodes(w.train, 2, 3);
+  episodes[0].instruction = "stop";  // 3 tokens: some features are negative at all of them
+  episodes[1].instruction = "walk past the table and wait there by the door";
+  const auto alone = run(f, w, std::span(episodes).first(1));
+  const auto batch = run(f, w, episodes);
+  ASSERT_EQ(alone.logits.at(0).size(), batch.logits.at(0).size());
+  for (std::size_t t = 0; t < alone.logits.at(0).size(); ++t)
+    EXPECT_TRUE(alone.logits.at(0)[t].isApprox(batch.logits.at(0)[t], 1e-5f)) << "step " << t;
+}
+
 TEST(Follower, SaveThenLoadGivesIdenticalLogits) {
   const auto& w = test::policy_world();
   auto f = test::small_follower(w, 5);
