@@ -36,13 +36,18 @@ GroupOptions options(int rank, int world, const std::string& master,
   return o;
 }
 
-// Runs body(group) on ranks 0 and 1, each in its own thread with its own group.
+// Runs body(group) on ranks 0 and 1, each in its own thread with its own group. A barrier before the
+// body lets both finish connecting (a rank's constructor may return before its peer's), and one after
+// it, unless `leave` (the body makes a rank leave), keeps both groups until both bodies are done.
 template <class Body>
-auto on_two_ranks(Body body, std::chrono::seconds timeout = std::chrono::seconds(30)) {
+auto on_two_ranks(Body body, bool leave = false) {
   const auto master = free_master();
   auto rank = [&](int r) {
-    ProcessGroup group(options(r, 2, master, timeout));
-    return body(group);
+    ProcessGroup group(options(r, 2, master));
+    group.barrier("the start");
+    auto result = body(group);
+    if (!leave) group.barrier("the end");
+    return result;
   };
   auto one = std::async(std::launch::async, rank, 1);
   auto zero = rank(0);
@@ -84,16 +89,18 @@ TEST(ProcessGroup, SumsBroadcastsAndBarriers) {
 }
 
 TEST(ProcessGroup, ARankThatLeavesFailsTheOthersCollective) {
-  const auto [zero, one] = on_two_ranks([](const ProcessGroup& g) -> std::string {
-    if (g.rank() == 1) return "";  // leaves: its group is destroyed, its sockets close
-    std::vector<double> v{1.0};
-    try {
-      g.sum(v, "the lonely sum");
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "no error";
-  });
+  const auto [zero, one] = on_two_ranks(
+      [](const ProcessGroup& g) -> std::string {
+        if (g.rank() == 1) return "";  // leaves: its group is destroyed, its sockets close
+        std::vector<double> v{1.0};
+        try {
+          g.sum(v, "the lonely sum");
+        } catch (const Error& e) {
+          return e.what();
+        }
+        return "no error";
+      },
+      true);
   EXPECT_NE(zero.find("rank 0 of 2: the lonely sum failed"), std::string::npos) << zero;
   EXPECT_EQ(zero.find('\n'), std::string::npos) << zero;
 }
