@@ -23,6 +23,7 @@ endif()
 include(GNUInstallDirs)
 include(cmake/AvlnDependencies.cmake)
 include(cmake/AvlnTarget.cmake)
+include(cmake/AvlnSanitize.cmake)
 
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 

@@ -3,5 +3,8 @@ avln_add_library(policy DEPENDS avln::planners avln::evaluation PRIVATE_DEPENDS 
 # The libtorch translation units share one precompiled <torch/torch.h> (each would otherwise parse it,
 # ~17 s and ~1.2 GB apiece); the units that do not include torch skip it.
 target_precompile_headers(avln_policy PRIVATE <torch/torch.h>)
-set_source_files_properties(src/back_translation.cpp src/instruction_encoder.cpp src/observation_spec.cpp src/training_run.cpp
-                            PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+set(torch_free_sources src/back_translation.cpp src/instruction_encoder.cpp src/observation_spec.cpp src/training_run.cpp)
+set_source_files_properties(${torch_free_sources} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# With -DAVLN_SANITIZE_TORCH_UNITS=OFF a sanitizer build leaves the libtorch units uninstrumented, with
+# the plain build's flags (docs/sanitizers.md).
+avln_uninstrumented_torch_units(avln_policy TORCH_FREE ${torch_free_sources})
