@@ -54,7 +54,7 @@ endif()
 # A separate project built against the install tree (find_package(avln) and every avln target).
 add_test(NAME install.consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
+                 -DSANITIZE=${AVLN_SANITIZE} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)
 # The installed avln and avln-learn, run from the install tree.
 if(TARGET avln-learn)
@@ -90,10 +90,31 @@ endif()
 # The Python bindings (python/, docs/python.md): their pytest suite (tests/python/, one ctest entry, as
 # for the C++ layers) and the installed modules. Needs python3-pytest and python3-numpy at configure time.
 if(AVLN_PYTHON_BUILT)
+  # Under ASan the interpreter, which is not instrumented, must load the ASan runtime before anything
+  # else, and libstdc++ with it (else ASan's __cxa_throw interceptor finds no real __cxa_throw and the
+  # first C++ exception aborts): LD_PRELOAD. Python's own allocations at exit are not leak-checked, and
+  # pytest captures at the sys level only, so that a report written to fd 2 reaches ctest's output
+  # (docs/sanitizers.md).
+  set(avln_python_preload "")
+  set(avln_python_environment "")
+  set(avln_pytest_capture "")
+  if(AVLN_SANITIZE MATCHES "address")
+    foreach(library libasan.so libstdc++.so)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${library} OUTPUT_VARIABLE path
+                      OUTPUT_STRIP_TRAILING_WHITESPACE)
+      if(avln_python_preload)
+        string(APPEND avln_python_preload ":")
+      endif()
+      string(APPEND avln_python_preload "${path}")
+    endforeach()
+    set(avln_python_environment "LD_PRELOAD=${avln_python_preload}"
+        "ASAN_OPTIONS=halt_on_error=1:detect_leaks=0:exitcode=23")
+    set(avln_pytest_capture --capture=sys)
+  endif()
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE python_test_deps
                   OUTPUT_QUIET ERROR_QUIET)
   if(python_test_deps EQUAL 0)
-    add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${avln_pytest_capture}
                                  --basetemp=${PROJECT_BINARY_DIR}/pytest-tmp ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python PROPERTIES LABELS python TIMEOUT 900
                          ENVIRONMENT "PYTHONPATH=${AVLN_PYTHON_DIR};AVLN_DEFAULT_DATA=${AVLN_DEFAULT_DATA}")
@@ -102,6 +123,17 @@ if(AVLN_PYTHON_BUILT)
   endif()
   add_test(NAME install.python
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPYTHON=${Python3_EXECUTABLE}
-                   -DPYTHON_DIR=${AVLN_PYTHON_INSTALL_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/python_test.cmake)
+                   -DPYTHON_DIR=${AVLN_PYTHON_INSTALL_DIR} "-DPYTHON_PRELOAD=${avln_python_preload}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/python_test.cmake)
   set_tests_properties(install.python PROPERTIES LABELS install TIMEOUT 300)
+endif()
+
+# Sanitizer builds (AVLN_SANITIZE, docs/sanitizers.md): every test, and every program it starts, runs
+# with the sanitizers' options; the Python tests with the ASan runtime preloaded into the interpreter.
+if(AVLN_SANITIZE)
+  get_property(avln_tests DIRECTORY PROPERTY TESTS)
+  set_property(TEST ${avln_tests} APPEND PROPERTY ENVIRONMENT ${AVLN_SANITIZE_ENVIRONMENT})
+  if(TEST python AND avln_python_environment)
+    set_property(TEST python APPEND PROPERTY ENVIRONMENT ${avln_python_environment})
+  endif()
 endif()

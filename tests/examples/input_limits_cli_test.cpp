@@ -21,6 +21,23 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// ASan and TSan reserve terabytes of address space (shadow memory) when a process starts, so no
+// sanitized program starts under `ulimit -v`: the sanitizer builds skip the tests that set it
+// (docs/sanitizers.md).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitizerReservesAddressSpace = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kSanitizerReservesAddressSpace = true;
+#else
+constexpr bool kSanitizerReservesAddressSpace = false;
+#endif
+#else
+constexpr bool kSanitizerReservesAddressSpace = false;
+#endif
+constexpr const char* kSanitizerSkip =
+    "sanitizer build: ASan / TSan reserve terabytes of address space, so no program starts under ulimit -v";
+
 // Runs an avln program under an address-space limit of `megabytes`.
 CliResult run_limited(const std::string& program, std::size_t megabytes,
                       const std::vector<std::string>& args) {
@@ -48,6 +65,7 @@ std::string episodes_json(const graph::Episode& e, const std::string& instructio
 
 // 48 MB of results: one trajectory of 10^6 entries, back and forth along the path's first edge.
 TEST(InputLimits, AResultsTrajectoryOfAMillionEntriesIsScoredInProportionalMemory) {
+  if (kSanitizerReservesAddressSpace) GTEST_SKIP() << kSanitizerSkip;
   const auto dir = temp_dir("limits_trajectory");
   const auto e = first_episode();
   write_file(dir / "episodes.json", episodes_json(e, "walk ahead"));
@@ -71,6 +89,7 @@ TEST(InputLimits, AResultsTrajectoryOfAMillionEntriesIsScoredInProportionalMemor
 #ifdef AVLN_TEST_POLICY_COMMANDS
 // A 5 MB instruction: tokenised in full, encoded up to the follower's instruction length.
 TEST(InputLimits, AnInstructionOfAMillionWordsIsRunInProportionalMemory) {
+  if (kSanitizerReservesAddressSpace) GTEST_SKIP() << kSanitizerSkip;
   const auto dir = temp_dir("limits_instruction");
   std::string words;
   words.reserve(5'000'000);
@@ -87,6 +106,7 @@ TEST(InputLimits, AnInstructionOfAMillionWordsIsRunInProportionalMemory) {
 
 // 77 MB of REVERIE annotations for one viewpoint: 10^6 objects.
 TEST(InputLimits, ABBoxFileOfAMillionObjectsLoadsInProportionalMemory) {
+  if (kSanitizerReservesAddressSpace) GTEST_SKIP() << kSanitizerSkip;
   const auto dir = temp_dir("limits_bbox");
   const auto e = first_episode();
   fs::create_directories(dir / "connectivity");
@@ -112,6 +132,7 @@ TEST(InputLimits, ABBoxFileOfAMillionObjectsLoadsInProportionalMemory) {
 // A connectivity file of n viewpoints holds 2 n^2 flags; one that claims 10^5 viewpoints with short rows
 // is refused at its first row, without building anything of size n^2.
 TEST(InputLimits, AConnectivityFileOfAHundredThousandViewpointsIsRefusedAtItsFirstShortRow) {
+  if (kSanitizerReservesAddressSpace) GTEST_SKIP() << kSanitizerSkip;
   const auto dir = temp_dir("limits_connectivity");
   std::string json = "[";
   json.reserve(20'000'000);

@@ -3,13 +3,19 @@
 # generated world, avln::continuous on the connectivity file. Then checks that the targets other than
 # avln::continuous name neither OMPL nor OctoMap, and builds the graph / planners consumers again with
 # OMPL and OctoMap hidden from find_package. Invoked by ctest (test name: install.consumer).
+# SANITIZE (AVLN_SANITIZE of the build): the consumers are compiled and linked with the same sanitizers,
+# whose runtime the installed libraries need.
 set(work "${BUILD_DIR}/test-tmp/install-consumer")
 file(REMOVE_RECURSE "${work}")
 file(MAKE_DIRECTORY "${work}")
 include("${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake")
+set(consumer_flags "")
+if(SANITIZE)
+  set(consumer_flags "-DCMAKE_CXX_FLAGS=-fsanitize=${SANITIZE}" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=${SANITIZE}")
+endif()
 run_checked(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${work}/prefix")
 run_checked(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/consumer" -B "${work}/build" -G Ninja
-    -DCMAKE_PREFIX_PATH=${work}/prefix -DCMAKE_BUILD_TYPE=Release)
+    -DCMAKE_PREFIX_PATH=${work}/prefix -DCMAKE_BUILD_TYPE=Release ${consumer_flags})
 run_checked(${CMAKE_COMMAND} --build "${work}/build")
 file(WRITE "${work}/tiny_connectivity.json"
   "[{\"image_id\":\"a\",\"pose\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],\"included\":true,\"height\":1.5,\"unobstructed\":[false,true,false]},"
@@ -40,7 +46,7 @@ foreach(export IN LISTS main_exports)
   endif()
 endforeach()
 run_checked(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/consumer" -B "${work}/build-plain" -G Ninja
-    -DCMAKE_PREFIX_PATH=${work}/prefix -DCMAKE_BUILD_TYPE=Release -DAVLN_CONSUMER_CONTINUOUS=OFF
+    -DCMAKE_PREFIX_PATH=${work}/prefix -DCMAKE_BUILD_TYPE=Release -DAVLN_CONSUMER_CONTINUOUS=OFF ${consumer_flags}
     -DCMAKE_DISABLE_FIND_PACKAGE_ompl=ON -DCMAKE_DISABLE_FIND_PACKAGE_octomap=ON)
 run_checked(${CMAKE_COMMAND} --build "${work}/build-plain")
 file(REMOVE_RECURSE "${work}/world")

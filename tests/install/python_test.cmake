@@ -2,6 +2,7 @@
 # <prefix>/PYTHON_DIR with a Python that sees neither the build tree nor the sources: the modules must
 # load from the prefix, their extension must find the prefix's avln libraries (RPATH), and one MatterSim
 # episode must run on a small connectivity file. Invoked by ctest (test name: install.python).
+# PYTHON_PRELOAD (an ASan build): the sanitizer runtime, preloaded into the interpreter alone.
 set(work "${BUILD_DIR}/test-tmp/install-python")
 file(REMOVE_RECURSE "${work}")
 file(MAKE_DIRECTORY "${work}/connectivity")
@@ -35,7 +36,11 @@ print('installed python: at %s, d(a, c) = %.1f m' % (sim.getState().location.vie
                                                     scans.paths('tiny').distance('a', 'c')))
 ]=])
 # Only the prefix's folder on the path (no build tree, no sources).
-run_checked(${CMAKE_COMMAND} -E env "PYTHONPATH=${work}/prefix/${PYTHON_DIR}" --unset=PYTHONHOME
+set(preload "")
+if(PYTHON_PRELOAD)
+  set(preload "LD_PRELOAD=${PYTHON_PRELOAD}" "ASAN_OPTIONS=halt_on_error=1:detect_leaks=0:exitcode=23")
+endif()
+run_checked(${CMAKE_COMMAND} -E env "PYTHONPATH=${work}/prefix/${PYTHON_DIR}" ${preload} --unset=PYTHONHOME
             ${PYTHON} "${work}/check.py" "${work}/prefix" "${work}")
 if(NOT last_output MATCHES "installed python: at b, d\\(a, c\\) = 7.0 m")
   message(FATAL_ERROR "unexpected output: ${last_output}")
