@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <malloc.h>
 #include <ompl/base/PlannerDataGraph.h>
 #include <ompl/util/Console.h>
 
@@ -20,6 +21,11 @@
 
 #include "synthetic_scans.hpp"
 #include "test_data.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#define AVLN_TEST_LEAK_SANITIZER 1
+#endif
 
 using avln::test::error_of;
 
@@ -294,6 +300,28 @@ TEST(OmplSynthetic, SameSeedSamePathAndSameViewpointIsZeroLength) {
   const OmplPath still = planner.plan(first_node(scan), first_node(scan));
   ASSERT_EQ(still.waypoints.size(), 1u);
   EXPECT_EQ(still.length, 0.0);
+}
+
+// OMPL 1.5's ~LazyPRM leaves the states of its roadmap allocated (those copied from the navigation
+// graph and those it samples): plan() clears the planner before it goes. Under ASan LeakSanitizer looks
+// for them; elsewhere the heap in use must not grow with the number of plans (without the clear() it
+// grows by about a kilobyte per plan).
+TEST(OmplSynthetic, PlansLeaveNoStatesBehind) {
+  const graph::Scan& scan = synthetic().scan_at(0);
+  const auto [from, to] = far_pair(scan, synthetic().paths_at(0));
+  const OmplPlanner planner(scan, graph::FreeSpaceMap::build(scan));
+  const auto plan = [&](int times) {
+    for (int i = 0; i < times; ++i) ASSERT_TRUE(planner.plan(from, to).solved());
+  };
+#ifdef AVLN_TEST_LEAK_SANITIZER
+  plan(3);
+  EXPECT_EQ(__lsan_do_recoverable_leak_check(), 0) << "leaks: see the LeakSanitizer report above";
+#else
+  plan(3);  // one-time allocations (OMPL's and the allocator's)
+  const auto before = static_cast<long long>(mallinfo2().uordblks);
+  plan(40);
+  EXPECT_LT(static_cast<long long>(mallinfo2().uordblks) - before, 16 * 1024);
+#endif
 }
 
 TEST(OmplSynthetic, GraphShortestPathPolylinesAreFree) {

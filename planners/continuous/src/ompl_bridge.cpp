@@ -127,6 +127,12 @@ OmplPath OmplPlanner::plan(graph::VertexId from, graph::VertexId to) const {
 
   const ob::PlannerDataPtr roadmap = scan_planner_data(scan, si);
   auto planner = std::make_shared<og::LazyPRM>(*roadmap);
+  // OMPL 1.5's ~LazyPRM does not free the states of its roadmap (those copied from `roadmap` and those
+  // it samples); clear() does. The solution path holds copies of its own. Found by LeakSanitizer.
+  struct ClearOnExit {
+    og::LazyPRM& planner;
+    ~ClearOnExit() { planner.clear(); }
+  } const clear_on_exit{*planner};
   auto problem = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
   for (unsigned k = 0; k < 3; ++k) {
