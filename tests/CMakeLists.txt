@@ -133,6 +133,9 @@ endif()
 if(AVLN_SANITIZE)
   get_property(avln_tests DIRECTORY PROPERTY TESTS)
   set_property(TEST ${avln_tests} APPEND PROPERTY ENVIRONMENT ${AVLN_SANITIZE_ENVIRONMENT})
+  # Sanitized code runs several times slower: the examples suite outlived 900 s under ASan on 2 shared
+  # cores.
+  set_tests_properties(${avln_tests} PROPERTIES TIMEOUT 3600)
   if(TEST python AND avln_python_environment)
     set_property(TEST python APPEND PROPERTY ENVIRONMENT ${avln_python_environment})
   endif()
