@@ -74,33 +74,44 @@ void read_text_file(const std::filesystem::path& path, std::string& text) {
     text = gunzip(text, path.string());
 }
 
+AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
+  if (path_.has_parent_path()) std::filesystem::create_directories(path_.parent_path());
+  std::random_device rd;
+  tmp_ = path_;
+  tmp_ += ".tmp" + std::to_string(rd());
+  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw Error(path_.string(), "", std::string("cannot write file: ") + std::strerror(errno));
+}
+
+AtomicFile::~AtomicFile() {
+  if (committed_) return;
+  out_.close();
+  std::error_code ignored;
+  std::filesystem::remove(tmp_, ignored);
+}
+
+void AtomicFile::commit() {
+  out_.flush();
+  const bool written = static_cast<bool>(out_);
+  const int error = errno;  // of the failed write, before close() can change it
+  out_.close();
+  if (!written || !out_)
+    throw Error(path_.string(), "", std::string("write failed: ") + std::strerror(written ? errno : error));
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) throw Error(path_.string(), "", "cannot rename temporary file: " + ec.message());
+  committed_ = true;
+}
+
 void write_text_file_atomic(const std::filesystem::path& path, std::string_view content) {
   std::string compressed;
   if (ends_with_gz(path)) {
     compressed = gzip(content, path.string());
     content = compressed;
   }
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  std::random_device rd;
-  std::filesystem::path tmp = path;
-  tmp += ".tmp" + std::to_string(rd());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path.string(), "", std::string("cannot write file: ") + std::strerror(errno));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      const int error = errno;
-      std::filesystem::remove(tmp);
-      throw Error(path.string(), "", std::string("write failed: ") + std::strerror(error));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw Error(path.string(), "", "cannot rename temporary file: " + ec.message());
-  }
+  AtomicFile file(path);
+  file.stream().write(content.data(), static_cast<std::streamsize>(content.size()));
+  file.commit();
 }
 
 }  // namespace avln::graph

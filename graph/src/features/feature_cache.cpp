@@ -7,6 +7,7 @@
 #include <avln/graph/error.hpp>
 #include <avln/graph/features/feature_cache.hpp>
 #include <avln/graph/features/feature_tsv.hpp>
+#include <avln/graph/io.hpp>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -68,62 +69,52 @@ std::size_t build_feature_cache(const std::filesystem::path& tsv, const std::fil
                                 std::size_t dim, FeatureType type,
                                 const std::function<void(std::size_t rows)>& on_row) {
   const std::string tsv_name = tsv.string();
-  const std::filesystem::path partial = cache.string() + fmt::format(".partial-{}", ::getpid());
-  std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-  if (!out) throw Error(cache.string(), "", "cannot create file");
+  AtomicFile file(cache);  // a kill leaves the old cache or the new one (io.hpp)
+  std::ofstream& out = file.stream();
   const std::vector<char> zeros(kDataOffset, 0);
   out.write(zeros.data(), static_cast<std::streamsize>(zeros.size()));
 
   std::unordered_map<std::string, std::size_t> first_line;
   std::string index;
   std::vector<std::uint16_t> halves(kViewCount * dim);
-  try {
-    read_feature_tsv(tsv, dim, [&](const FeatureRow& row) {
-      const auto [found, inserted] = first_line.emplace(feature_row_key(row.scan, row.viewpoint), row.line);
-      if (!inserted)
-        throw Error(
-            tsv_name, fmt::format("line {} viewpoint {}", row.line, row.viewpoint),
-            fmt::format("duplicate viewpoint of scan {} (first on line {})", row.scan, found->second));
-      if (type == FeatureType::float16) {
-        for (std::size_t i = 0; i < row.features.size(); ++i) {
-          if (std::fabs(row.features[i]) > kHalfMax)
-            throw Error(tsv_name, fmt::format("line {} viewpoint {}", row.line, row.viewpoint),
-                        fmt::format("feature {} of view {} is {}, beyond the float16 range +-65504", i % dim,
-                                    i / dim, row.features[i]));
-          halves[i] = float_to_half(row.features[i]);
-        }
-        out.write(reinterpret_cast<const char*>(halves.data()),
-                  static_cast<std::streamsize>(halves.size() * 2));
-      } else {
-        out.write(reinterpret_cast<const char*>(row.features.data()),
-                  static_cast<std::streamsize>(row.features.size_bytes()));
+  read_feature_tsv(tsv, dim, [&](const FeatureRow& row) {
+    const auto [found, inserted] = first_line.emplace(feature_row_key(row.scan, row.viewpoint), row.line);
+    if (!inserted)
+      throw Error(tsv_name, fmt::format("line {} viewpoint {}", row.line, row.viewpoint),
+                  fmt::format("duplicate viewpoint of scan {} (first on line {})", row.scan, found->second));
+    if (type == FeatureType::float16) {
+      for (std::size_t i = 0; i < row.features.size(); ++i) {
+        if (std::fabs(row.features[i]) > kHalfMax)
+          throw Error(tsv_name, fmt::format("line {} viewpoint {}", row.line, row.viewpoint),
+                      fmt::format("feature {} of view {} is {}, beyond the float16 range +-65504", i % dim,
+                                  i / dim, row.features[i]));
+        halves[i] = float_to_half(row.features[i]);
       }
-      append_bytes(index, static_cast<std::uint32_t>(row.scan.size()));
-      append_bytes(index, static_cast<std::uint32_t>(row.viewpoint.size()));
-      index.append(row.scan).append(row.viewpoint);
-      if (on_row) on_row(first_line.size());
-    });
-    Header header{};
-    std::memcpy(header.magic, kMagic, sizeof(kMagic));
-    header.version = kFeatureCacheVersion;
-    header.type = static_cast<std::uint32_t>(type);
-    header.dim = dim;
-    header.count = first_line.size();
-    header.data_offset = kDataOffset;
-    header.index_offset = kDataOffset + header.count * kViewCount * dim * element_size(type);
-    header.index_bytes = index.size();
-    header.index_checksum = fnv1a(reinterpret_cast<const unsigned char*>(index.data()), index.size());
-    out.write(index.data(), static_cast<std::streamsize>(index.size()));
-    out.seekp(0);
-    out.write(reinterpret_cast<const char*>(&header), sizeof(header));
-    out.close();
-    if (!out) throw Error(cache.string(), "", "write failed");
-    std::filesystem::rename(partial, cache);
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(partial, ignored);
-    throw;
-  }
+      out.write(reinterpret_cast<const char*>(halves.data()),
+                static_cast<std::streamsize>(halves.size() * 2));
+    } else {
+      out.write(reinterpret_cast<const char*>(row.features.data()),
+                static_cast<std::streamsize>(row.features.size_bytes()));
+    }
+    append_bytes(index, static_cast<std::uint32_t>(row.scan.size()));
+    append_bytes(index, static_cast<std::uint32_t>(row.viewpoint.size()));
+    index.append(row.scan).append(row.viewpoint);
+    if (on_row) on_row(first_line.size());
+  });
+  Header header{};
+  std::memcpy(header.magic, kMagic, sizeof(kMagic));
+  header.version = kFeatureCacheVersion;
+  header.type = static_cast<std::uint32_t>(type);
+  header.dim = dim;
+  header.count = first_line.size();
+  header.data_offset = kDataOffset;
+  header.index_offset = kDataOffset + header.count * kViewCount * dim * element_size(type);
+  header.index_bytes = index.size();
+  header.index_checksum = fnv1a(reinterpret_cast<const unsigned char*>(index.data()), index.size());
+  out.write(index.data(), static_cast<std::streamsize>(index.size()));
+  out.seekp(0);
+  out.write(reinterpret_cast<const char*>(&header), sizeof(header));
+  file.commit();
   return first_line.size();
 }
 
