@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "input_folder.hpp"
+#include "output_path.hpp"
 #include "results_files.hpp"
 
 namespace avln::cli {
@@ -27,6 +28,7 @@ struct EvalOptions {
   bool no_dedupe = false;
   bool allow_jumps = false;
   bool json = false;
+  bool overwrite = false;
 };
 
 void print_table(const evaluation::Summary& s, const EvalOptions& o, const std::string& source) {
@@ -63,6 +65,7 @@ void run_eval(EvalOptions o) {
     o.episodes.pop_back();
   }
   if (o.results.empty()) throw evaluation::Error("", "RESULTS", "missing the results file argument");
+  refuse_existing_output(o.per_item, o.overwrite, "--per-item");
   require_folder(o.connectivity, "--connectivity");
   // The results files are read while the episodes and scans load; their errors still come after theirs.
   auto read = std::async(std::launch::async, [&o] { return read_results_files(o.results); });
@@ -113,6 +116,7 @@ void add_eval_command(CLI::App& app) {
                   "id rules: mp (ids _0.._2, official) or envdrop (every instruction)")
       ->check(CLI::IsMember({"mp", "envdrop"}));
   cmd->add_option("--per-item", options->per_item, "write per-episode metrics (JSON list, .gz ok)");
+  cmd->add_flag("--overwrite", options->overwrite, "replace an existing --per-item file");
   cmd->add_flag("--no-dedupe", options->no_dedupe, "nDTW/CLS on every trajectory entry, repeats included");
   cmd->add_flag("--allow-jumps", options->allow_jumps, "charge a non-adjacent move its geodesic length");
   cmd->add_flag("--json", options->json,

@@ -52,6 +52,9 @@ TEST(OverwriteCli, EveryCommandRefusesAnExistingOutputWithoutOverwrite) {
   expect_overwrite_rule({"routes", "sample", "--connectivity", connectivity, "--count", "20", "--out",
                          (dir / "routes.json").string(), "--quiet"},
                         dir / "routes.json");
+  expect_overwrite_rule({"eval", "--connectivity", connectivity, "--episodes", val_seen, results.string(),
+                         "--per-item", (dir / "per_item.json").string()},
+                        dir / "per_item.json");
   const auto id = graph::Dataset::load(val_seen).episodes().front().instr_id;
   expect_overwrite_rule({"draw", "--connectivity", connectivity, "--episodes", val_seen, "--results",
                          results.string(), "--instr-id", id, "--out", (dir / "plan.svg").string()},
