@@ -67,7 +67,12 @@ add_test(NAME install.cli
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/cli_test.cmake)
 set_tests_properties(install.cli PROPERTIES LABELS install TIMEOUT 300)
 if(TARGET examples_tests)
-  add_dependencies(examples_tests avln)
+  # The LD_PRELOAD library of the kill tests (support/kill_shim.cpp, KillWritersCli.*).
+  add_library(avln_kill_shim MODULE support/kill_shim.cpp)
+  target_compile_options(avln_kill_shim PRIVATE ${AVLN_WARNINGS})
+  target_link_libraries(avln_kill_shim PRIVATE ${CMAKE_DL_LIBS})
+  target_compile_definitions(examples_tests PRIVATE AVLN_KILL_SHIM="$<TARGET_FILE:avln_kill_shim>")
+  add_dependencies(examples_tests avln avln_kill_shim)
   if(TARGET avln::policy)
     target_compile_definitions(examples_tests PRIVATE AVLN_TEST_POLICY_COMMANDS)
     set_tests_properties(examples PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)

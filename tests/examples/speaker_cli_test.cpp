@@ -20,17 +20,6 @@
 namespace avln::test {
 namespace {
 
-const std::filesystem::path& small_speaker_run() {
-  static const std::filesystem::path run = [] {
-    const auto out = temp_dir("small_speaker") / "run";
-    const auto r = run_cli(small_speaker_args(out, "4", "2"));
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.out.find("R2R_val_seen BLEU"), std::string::npos) << r.out;
-    return out;
-  }();
-  return run;
-}
-
 std::vector<std::string> speak_args(const std::filesystem::path& routes, const std::filesystem::path& out) {
   return {"speak",
           "--checkpoint",
