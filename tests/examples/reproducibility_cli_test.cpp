@@ -1,12 +1,20 @@
 // Same seed, same bytes: every command that draws randomness, run twice (synth, baseline random,
-// routes sample, train follower, demo, run with sampling-free inference on 1 and 2 threads).
+// routes sample, train follower, speaker and active, speak --sample, demo); and every command with a
+// --threads option (train follower, speaker and active, speak, speaker bleu, run) on 1 and 2 threads.
+// Across threads the bytes are the same at the sizes of these tests only: OpenBLAS's threaded matrix
+// products (above 262,144 multiply-adds) round differently from its single-threaded ones
+// (docs/conventions.md 10.2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <avln/graph/io.hpp>
 #include <filesystem>
+#include <functional>
 
 #include "cli_runner.hpp"
+#include "small_active.hpp"
 #include "small_follower.hpp"
+#include "small_speaker.hpp"
 #include "small_world.hpp"
 #include "test_data.hpp"
 
@@ -74,8 +82,7 @@ TEST(Reproducibility, RandomBaselineAndRoutesTwiceGiveTheSameFiles) {
 
 #ifdef AVLN_TEST_POLICY_COMMANDS
 // Training twice with one seed gives the same checkpoint bytes (the model, and the optimizer state in
-// parameter order); inference gives the same results on 1 and 2 threads. Not claimed yet: training on
-// 2 threads against 1 (libtorch's parallel reductions change the last float bits).
+// parameter order); inference gives the same results on 1 and 2 threads.
 TEST(Reproducibility, TrainTwiceAndRunOnOneOrTwoThreads) {
   const auto dir = temp_dir("repro_train");
   for (const char* name : {"a", "b"}) {
@@ -94,6 +101,107 @@ TEST(Reproducibility, TrainTwiceAndRunOnOneOrTwoThreads) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_TRUE(bytes(dir / "run-1.json") == bytes(dir / "run-2.json"));
+}
+
+// Both runs of `make(out, threads)` (into a/ and b/) give the same checkpoint bytes.
+void expect_same_checkpoints(const fs::path& dir,
+                             const std::function<std::vector<std::string>(const fs::path&)>& make,
+                             const std::string& stage = "") {
+  for (const char* name : {"a", "b"}) {
+    auto args = make(dir / name);
+    args.push_back("--quiet");
+    const auto r = run_cli(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  for (const char* file : {"checkpoint.pt", "best.pt", "best.json"})
+    EXPECT_TRUE(bytes(dir / "a" / stage / file) == bytes(dir / "b" / stage / file)) << dir << " " << file;
+}
+
+TEST(Reproducibility, SpeakerAndActiveTrainingTwiceGiveTheSameCheckpoints) {
+  const auto dir = temp_dir("repro_train_models");
+  expect_same_checkpoints(dir / "speaker", [](const fs::path& out) {
+    auto args = small_speaker_args(out, "3", "3");
+    args.insert(args.end(), {"--seed", "5"});
+    return args;
+  });
+  expect_same_checkpoints(
+      dir / "active",
+      [](const fs::path& out) {
+        auto args = with_option(small_active_args(out, "1"), "--iters", "3");
+        args.insert(args.end(), {"--seed", "5", "--feedback", "mix"});
+        return args;
+      },
+      "steps-1");
+}
+
+std::vector<std::string> speak_args(const fs::path& out, const std::string& seed,
+                                    const std::string& threads) {
+  const auto w = small_world();
+  return {"speak",
+          "--checkpoint",
+          (small_speaker_run() / "best.pt").string(),
+          "--data",
+          w.string(),
+          "--routes",
+          (w / "R2R" / "R2R_train.json").string(),
+          "--out",
+          out.string(),
+          "--sample",
+          "--count",
+          "2",
+          "--seed",
+          seed,
+          "--threads",
+          threads,
+          "--quiet"};
+}
+
+TEST(Reproducibility, SampledSpeechTwiceGivesTheSameInstructions) {
+  const auto dir = temp_dir("repro_speak");
+  for (const char* name : {"a.json", "b.json"})
+    ASSERT_EQ(run_cli(speak_args(dir / name, "3", "1")).exit_code, 0);
+  EXPECT_TRUE(bytes(dir / "a.json") == bytes(dir / "b.json"));
+  // Another seed, other words (so the comparison above could fail).
+  ASSERT_EQ(run_cli(speak_args(dir / "c.json", "4", "1")).exit_code, 0);
+  EXPECT_FALSE(bytes(dir / "a.json") == bytes(dir / "c.json"));
+}
+
+// Every command with --threads, on 1 and on 2 threads, at the sizes of the tests (hidden 16, batch 4):
+// the same bytes. `run` on 1 and 2 threads: TrainTwiceAndRunOnOneOrTwoThreads.
+TEST(Reproducibility, OneOrTwoThreadsGiveTheSameBytesAtTheTestSizes) {
+  const auto dir = temp_dir("repro_threads");
+  const auto w = small_world();
+  auto threads = [](std::vector<std::string> args, const char* n) {
+    args.insert(args.end(), {"--threads", n, "--quiet"});
+    return args;
+  };
+  for (const char* n : {"1", "2"}) {
+    const auto at = dir / n;
+    ASSERT_EQ(
+        run_cli(threads(with_option(with_option(small_follower_args(at / "follower", "3"), "--iters", "4"),
+                                    "--feedback", "mix"),
+                        n))
+            .exit_code,
+        0);
+    ASSERT_EQ(run_cli(threads(small_speaker_args(at / "speaker", "3", "3"), n)).exit_code, 0);
+    auto active = with_option(small_active_args(at / "active", "1"), "--iters", "3");
+    active.insert(active.end(), {"--feedback", "mix"});
+    ASSERT_EQ(run_cli(threads(active, n)).exit_code, 0);
+    ASSERT_EQ(run_cli(speak_args(at / "spoken.json", "3", n)).exit_code, 0);
+    auto greedy = speak_args(at / "greedy.json", "3", n);
+    greedy.erase(std::find(greedy.begin(), greedy.end(), "--sample"),
+                 std::find(greedy.begin(), greedy.end(), "--seed"));
+    ASSERT_EQ(run_cli(greedy).exit_code, 0);
+    const auto bleu = run_cli({"speaker", "bleu", "--checkpoint", (small_speaker_run() / "best.pt").string(),
+                               "--data", w.string(), "--episodes", (w / "R2R" / "R2R_val_seen.json").string(),
+                               "--json", "--threads", n});
+    ASSERT_EQ(bleu.exit_code, 0) << bleu.err;
+    write_file(at / "bleu.json", bleu.out);
+  }
+  for (const char* file :
+       {"follower/checkpoint.pt", "follower/best.pt", "speaker/checkpoint.pt", "speaker/best.pt",
+        "active/steps-1/checkpoint.pt", "active/steps-1/best.pt", "spoken.json", "greedy.json", "bleu.json"})
+    EXPECT_TRUE(bytes(dir / "1" / file) == bytes(dir / "2" / file)) << file;
 }
 
 // The demo twice: the same world, results and follower (run.json names its own folder and the log
