@@ -17,7 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kRunFiles[] = {"run.json", "log.jsonl", "checkpoint.pt", "best.pt", "best.json"};
+// run.json last: a kill while an overwrite removes them leaves the old identity beside what remains,
+// which a new run refuses without --overwrite (never an old checkpoint under a new run.json).
+const char* const kRunFiles[] = {"log.jsonl", "checkpoint.pt", "best.pt", "best.json", "run.json"};
 
 // Prepares the folder: refuses what the options do not allow, removes an overwritten run.
 void prepare_dir(const RunOptions& o) {
