@@ -1,22 +1,12 @@
 // RankStep: shards, per-rank random streams and the weighted gradient average of data-parallel training.
 #include "data_parallel.hpp"
 
-#include <algorithm>
+#include <avln/planners/scorer.hpp>
 #include <avln/policy/error.hpp>
 
 #include "torch_modules.hpp"
 
 namespace avln::policy::detail {
-namespace {
-
-std::uint64_t mix(std::uint64_t x) {  // splitmix64's finaliser
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-}  // namespace
 
 RankStep::RankStep(const ProcessGroup* group, std::uint64_t seed, long long iteration)
     : group_(group && group->size() > 1 ? group : nullptr), seed_(seed), iteration_(iteration) {}
@@ -30,13 +20,13 @@ void RankStep::check_batch(std::size_t size) const {
 
 std::uint64_t RankStep::sampling_seed(std::uint64_t seed) const noexcept {
   if (!group_ || group_->rank() == 0) return seed;
-  return seed ^ mix(static_cast<std::uint64_t>(group_->rank()));
+  return planners::keyed_seed(seed, "rank " + std::to_string(group_->rank()));
 }
 
 torch::Tensor& RankStep::dropout_stream(torch::Tensor& trainer_stream) {
   if (!group_ || group_->rank() == 0) return trainer_stream;
-  rank_stream_ = seeded_generator_state(mix(mix(seed_ ^ mix(static_cast<std::uint64_t>(iteration_))) +
-                                            static_cast<std::uint64_t>(group_->rank())));
+  rank_stream_ = seeded_generator_state(planners::keyed_seed(
+      seed_, "dropout of rank " + std::to_string(group_->rank()) + " at " + std::to_string(iteration_)));
   return rank_stream_;
 }
 
