@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "cli_runner.hpp"
+#include "loopback_master.hpp"
 #include "small_active.hpp"
 #include "small_follower.hpp"
 #include "small_speaker.hpp"
@@ -129,15 +130,6 @@ TEST(DataParallelCli, AResumedRunOfTwoRanksRepeatsTheUninterruptedOne) {
             graph::read_text_file(dir / "resumed" / "log.jsonl").substr(0, 40));
 }
 
-// A TCP port on loopback that nothing listens on now (the kernel's choice, through python).
-std::string free_port() {
-  const auto r = run_process({"python3", "-c",
-                              "import socket; s = socket.socket(); s.bind(('127.0.0.1', 0)); "
-                              "print(s.getsockname()[1])"});
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return r.out.substr(0, r.out.find('\n'));
-}
-
 // Starts ranks 0 and 1 of a long run by hand, does `to_rank_1` to rank 1 (a shell command on $p1) once
 // both train (rank 0's log has a line), and returns rank 0's exit code, stderr and the seconds it took
 // to stop after that.
@@ -148,7 +140,7 @@ struct Stopped {
 };
 Stopped rank_0_after(const std::string& name, const std::string& to_rank_1, const std::string& timeout) {
   const auto dir = temp_dir("dp_stop_" + name);
-  const std::string master = "127.0.0.1:" + free_port();
+  const std::string master = free_master();
   const auto args = [&](int rank) {
     auto a = with_option(small_follower_args(dir / "run", "1"), "--iters", "100000");
     return plus(with_option(a, "--val-every", "100000"), {"--rank", std::to_string(rank), "--world-size", "2",
@@ -224,7 +216,7 @@ TEST(DataParallelCli, ARankThatCannotStartStopsTheRunAtOnce) {
 
 TEST(DataParallelCli, ARankStartedWithAnotherRunIsRefusedByEveryRank) {
   const auto dir = temp_dir("dp_identity");
-  const std::string master = "127.0.0.1:" + free_port();
+  const std::string master = free_master();
   const auto rank = [&](int r, const std::string& lr) {
     return plus(follower_args(dir / "run"), {"--lr", lr, "--rank", std::to_string(r), "--world-size", "2",
                                              "--master", master, "--timeout", "60"});

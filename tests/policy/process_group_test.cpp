@@ -2,29 +2,16 @@
 // exchanging sums, bytes and barriers over c10d/Gloo on loopback; a rank that leaves fails the other's
 // collective with a policy::Error naming the rank.
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <avln/policy/error.hpp>
 #include <avln/policy/process_group.hpp>
 #include <future>
 #include <numeric>
 
+#include "loopback_master.hpp"
+
 namespace avln::policy {
 namespace {
-
-std::string free_master() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t n = sizeof a;
-  EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  EXPECT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n), 0);
-  ::close(fd);
-  return "127.0.0.1:" + std::to_string(ntohs(a.sin_port));
-}
 
 GroupOptions options(int rank, int world, const std::string& master,
                      std::chrono::seconds timeout = std::chrono::seconds(30)) {
@@ -41,7 +28,7 @@ GroupOptions options(int rank, int world, const std::string& master,
 // it, unless `leave` (the body makes a rank leave), keeps both groups until both bodies are done.
 template <class Body>
 auto on_two_ranks(Body body, bool leave = false) {
-  const auto master = free_master();
+  const auto master = test::free_master();
   auto rank = [&](int r) {
     ProcessGroup group(options(r, 2, master));
     group.barrier("the start");
@@ -56,7 +43,7 @@ auto on_two_ranks(Body body, bool leave = false) {
 
 TEST(ProcessGroup, ShardsAreContiguousBlocksInRankOrder) {
   // A group of one takes everything.
-  ProcessGroup alone(options(0, 1, free_master()));
+  ProcessGroup alone(options(0, 1, test::free_master()));
   EXPECT_EQ(alone.shard(7), std::make_pair(std::size_t{0}, std::size_t{7}));
   const auto [zero, one] = on_two_ranks([](const ProcessGroup& g) {
     return std::vector<std::pair<std::size_t, std::size_t>>{g.shard(16), g.shard(17), g.shard(1)};
@@ -115,7 +102,7 @@ TEST(ProcessGroup, RefusesBadOptionsAndAMissingMaster) {
   // Rank 1 of a group whose rank 0 never comes: the rendezvous gives up at the timeout.
   const auto start = std::chrono::steady_clock::now();
   try {
-    ProcessGroup(options(1, 2, free_master(), std::chrono::seconds(2)));
+    ProcessGroup(options(1, 2, test::free_master(), std::chrono::seconds(2)));
     ADD_FAILURE() << "joined a group without rank 0";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("rank 1 of 2: rendezvous at 127.0.0.1:"), std::string::npos)
