@@ -12,6 +12,7 @@
 #pragma once
 
 #include <algorithm>
+#include <avln/graph/blocks.hpp>
 #include <avln/graph/data/dataset.hpp>
 #include <avln/graph/error.hpp>
 #include <charconv>
@@ -53,9 +54,7 @@ inline Shard parse_shard(std::string_view text) {
 
 // [first, last) of the shard's block among n items (the larger blocks first).
 inline std::pair<std::size_t, std::size_t> shard_range(const Shard& s, std::size_t n) {
-  const std::size_t base = n / s.count, extra = n % s.count, i = s.index - 1;
-  const std::size_t first = i * base + std::min(i, extra);
-  return {first, first + base + (i < extra ? 1 : 0)};
+  return graph::block_of(s.index - 1, s.count, n);
 }
 
 struct ShardEpisodes {

@@ -2,6 +2,7 @@
 // policy::Error lines.
 #include <torch/torch.h>
 
+#include <avln/graph/blocks.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/process_group.hpp>
 #include <cstring>
@@ -104,10 +105,7 @@ int ProcessGroup::rank() const noexcept { return impl_->rank; }
 int ProcessGroup::size() const noexcept { return impl_->size; }
 
 std::pair<std::size_t, std::size_t> ProcessGroup::shard(std::size_t count) const noexcept {
-  const auto n = static_cast<std::size_t>(impl_->size), r = static_cast<std::size_t>(impl_->rank);
-  const std::size_t base = count / n, extra = count % n;
-  const std::size_t first = r * base + std::min(r, extra);
-  return {first, first + base + (r < extra ? 1 : 0)};
+  return graph::block_of(static_cast<std::size_t>(impl_->rank), static_cast<std::size_t>(impl_->size), count);
 }
 
 void ProcessGroup::sum(std::span<double> values, const std::string& what) const {
