@@ -4,6 +4,7 @@
 #include <avln/graph/error.hpp>
 #include <avln/graph/shortest_paths.hpp>
 
+#include "all_pairs.hpp"
 #include "dijkstra.hpp"
 
 namespace avln::graph {
@@ -19,11 +20,8 @@ ShortestPaths::ShortestPaths(const Scan& scan, Distances distances)
     std::call_once(trees_->built, [this] { build_trees(true); });
     return;
   }
-  Dijkstra dijkstra;
-  for (std::size_t s = 0; s < n_; ++s) {
-    dijkstra.run(scan, static_cast<VertexId>(s), &dist_[s * n_], nullptr, nullptr);
-    row_ready_[s].store(true, std::memory_order_release);
-  }
+  all_pairs(scan, dist_.get(), nullptr, nullptr);
+  for (std::size_t s = 0; s < n_; ++s) row_ready_[s].store(true, std::memory_order_release);
 }
 
 void ShortestPaths::compute_row(VertexId from) const {
@@ -36,15 +34,13 @@ void ShortestPaths::compute_row(VertexId from) const {
 
 void ShortestPaths::build_trees(bool fill_distances) const {
   Trees& t = *trees_;
-  t.next.reset(new VertexId[n_ * n_]);  // every entry is written by its source's run
+  t.next.reset(new VertexId[n_ * n_]);  // every entry is written by all_pairs
   t.pred.reset(new VertexId[n_ * n_]);
-  std::vector<double> scratch(fill_distances ? 0 : n_);  // the same values as dist_'s row: the same run
-  Dijkstra dijkstra;
-  for (std::size_t s = 0; s < n_; ++s) {
-    double* dist = fill_distances ? &dist_[s * n_] : scratch.data();
-    dijkstra.run(*scan_, static_cast<VertexId>(s), dist, &t.next[s * n_], &t.pred[s * n_]);
-    if (fill_distances) row_ready_[s].store(true, std::memory_order_release);
-  }
+  // Without fill_distances the rows already computed stay as they are: the same values (all_pairs.hpp).
+  std::vector<double> scratch(fill_distances ? 0 : n_ * n_);
+  all_pairs(*scan_, fill_distances ? dist_.get() : scratch.data(), t.next.get(), t.pred.get());
+  if (fill_distances)
+    for (std::size_t s = 0; s < n_; ++s) row_ready_[s].store(true, std::memory_order_release);
 }
 
 const ShortestPaths::Trees& ShortestPaths::trees() const {

@@ -1,17 +1,17 @@
-// All-pairs shortest distances and next hops of one scan: Dijkstra from every source.
+// All-pairs shortest distances and next hops of one scan, exactly as networkx's Dijkstra computes them.
 // Usage: avln::graph::ShortestPaths sp(scan); double d = sp.distance(u, goal); auto p = sp.path(u, goal);
 //
 // The single source of truth for the teacher and the evaluator. Distances are source-rooted
-// (d(u, v) comes from the Dijkstra run started at u), as networkx computes them, so they agree with
-// the Python values to the last bits or within 1e-13. Unreachable pairs, and any pair involving an
-// isolated viewpoint, have distance +infinity and next hop kNoVertex.
-// Cost: a row of distances (one Dijkstra run from its source) is computed when first read, unless
-// `Distances::all` (the default) computes every row in the constructor; the shortest-path trees behind
-// next_hop, predecessor and path are computed for all sources on the first call of one of them (the
-// same Dijkstra runs again, so the trees agree with the distances), or with the distances in the
-// constructor under `Distances::all_and_trees`. Consumers such as the evaluator, which reads the rows
-// of a few sources only, construct with `Distances::on_demand`. Either way every value is that of the
-// same source-rooted run (graph/src/dijkstra.hpp: networkx's order).
+// (d(u, v) is the sum of the path's edge lengths added up from u, as networkx's run from u adds them),
+// so they agree with the Python values to the last bit; next hops and predecessors follow networkx's
+// tie order. Unreachable pairs, and any pair involving an isolated viewpoint, have distance +infinity
+// and next hop kNoVertex.
+// Cost: `Distances::all` (the default) computes every row in the constructor, with vectorized
+// relaxation sweeps over blocks of 8 sources (the same bits as a Dijkstra run per source; see
+// docs/conventions.md); the shortest-path trees behind next_hop, predecessor and path are computed on
+// the first call of one of them, or with the distances in the constructor under
+// `Distances::all_and_trees`. Consumers such as the evaluator, which read the rows of a few sources
+// only, construct with `Distances::on_demand`: a row is then one Dijkstra run, on its first read.
 // Lifetime: keeps a pointer to the scan, which must outlive it (constructing from a temporary does not
 // compile). Immutable once built: its const members may be called from any number of threads.
 #pragma once
@@ -30,8 +30,8 @@ namespace avln::graph {
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // When ShortestPaths computes its rows of distances: all in the constructor, or each on first use; or
-// all in the constructor together with the shortest-path trees, in one run per source (for consumers
-// of next hops and paths, which would otherwise pay a second run per source on their first call).
+// all in the constructor together with the shortest-path trees (for consumers of next hops and paths,
+// which would otherwise pay a second all-pairs run on their first call).
 enum class Distances { all, on_demand, all_and_trees };
 
 class ShortestPaths {

@@ -1,0 +1,105 @@
+// The vector kernel of all_pairs.cpp for one block of kBlock sources, included there once per
+// instruction set: inside a namespace that defines kLanes (doubles per vector) and AVLN_KERNEL_TARGET
+// (the function attribute that selects the instruction set), so that every function below is compiled
+// for it. It includes no header (all_pairs.cpp does), and has no state of its own.
+//
+// A block's distances are `dist[v * kBlock + b]`: lane b holds the distance from the block's source b
+// to vertex v, so that one vertex's lanes are kVectors whole vectors.
+
+constexpr std::size_t kVectors = kBlock / kLanes;
+typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double)), aligned(sizeof(double))));
+typedef std::int64_t Mask __attribute__((vector_size(kLanes * sizeof(double)), aligned(sizeof(double))));
+
+AVLN_KERNEL_TARGET inline bool any(Mask m) {
+  std::int64_t bits = 0;
+  for (std::size_t l = 0; l < kLanes; ++l) bits |= m[l];
+  return bits != 0;
+}
+
+AVLN_KERNEL_TARGET inline Lanes* lanes(double* dist, VertexId v) {
+  return reinterpret_cast<Lanes*>(dist + std::size_t{v} * kBlock);
+}
+AVLN_KERNEL_TARGET inline const Lanes* lanes(const double* dist, VertexId v) {
+  return reinterpret_cast<const Lanes*>(dist + std::size_t{v} * kBlock);
+}
+
+// dist(v) = min(dist(v), min over neighbours u of dist(u) + w(u, v)), lane by lane; when a lane
+// changed, v's neighbours are left dirty. Returns whether one did.
+AVLN_KERNEL_TARGET inline bool relax(const SweepGraph& g, VertexId v, double* dist, std::uint8_t* dirty) {
+  dirty[v] = 0;
+  Lanes* own = lanes(dist, v);
+  Lanes acc[kVectors];
+  for (std::size_t k = 0; k < kVectors; ++k) acc[k] = own[k];
+  for (std::uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) {
+    const Lanes* there = lanes(dist, g.adjacency[e]);
+    const double w = g.lengths[e];
+    for (std::size_t k = 0; k < kVectors; ++k) {
+      const Lanes candidate = there[k] + w;
+      acc[k] = candidate < acc[k] ? candidate : acc[k];
+    }
+  }
+  Mask changed{};
+  for (std::size_t k = 0; k < kVectors; ++k) {
+    changed |= acc[k] != own[k];
+    own[k] = acc[k];
+  }
+  if (!any(changed)) return false;
+  for (std::uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) dirty[g.adjacency[e]] = 1;
+  return true;
+}
+
+// Distances from the block's sources (kBlock vertices, repeats allowed) to every vertex: Gauss-Seidel
+// sweeps, forwards then backwards over the sweep order, of the vertices a neighbour's change left
+// dirty, until a pair of sweeps changes nothing. `dirty` (n bytes) is all zero on entry and on return.
+AVLN_KERNEL_TARGET void solve(const SweepGraph& g, const VertexId* sources, double* dist, std::uint8_t* dirty) {
+  const Lanes unreached = Lanes{} + kInfinity;
+  for (VertexId v = 0; v < g.n; ++v)
+    for (std::size_t k = 0; k < kVectors; ++k) lanes(dist, v)[k] = unreached;
+  for (std::size_t b = 0; b < kBlock; ++b) {
+    dist[std::size_t{sources[b]} * kBlock + b] = 0;
+    for (std::uint32_t e = g.offsets[sources[b]]; e < g.offsets[sources[b] + 1]; ++e) dirty[g.adjacency[e]] = 1;
+  }
+  const VertexId* order = g.order.data();
+  const std::size_t m = g.order.size();
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < m; ++i)
+      if (dirty[order[i]]) changed = relax(g, order[i], dist, dirty) || changed;
+    for (std::size_t i = m; i-- > 0;)
+      if (dirty[order[i]]) changed = relax(g, order[i], dist, dirty) || changed;
+  }
+}
+
+// networkx's predecessor of every vertex in every lane (kNoVertex for the source and where unreached)
+// into pred[v * kBlock + b]: among the neighbours u with dist(u) + w(u, v) == dist(v), the one with the
+// smallest dist(u). Returns the lanes (bit b) where that does not decide it, because two such
+// neighbours have equal distances or one has dist(u) == dist(v): there the heap's push order does.
+AVLN_KERNEL_TARGET std::uint32_t predecessors(const SweepGraph& g, const double* dist, VertexId* pred) {
+  Mask ambiguous[kVectors] = {};
+  for (VertexId v = 0; v < g.n; ++v) {
+    const Lanes* own = lanes(dist, v);
+    for (std::size_t k = 0; k < kVectors; ++k) {
+      Lanes best = Lanes{} + kInfinity;  // the smallest distance of a neighbour on a shortest path
+      Mask best_at = Mask{} + static_cast<std::int64_t>(kNoVertex), tie{};
+      for (std::uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) {
+        const Lanes there = lanes(dist, g.adjacency[e])[k];
+        const Mask on_path = there + g.lengths[e] == own[k];
+        const Mask closer = on_path & (there < best);
+        tie = (tie & ~closer) | (on_path & (there == best));
+        best = closer ? there : best;
+        best_at = closer ? Mask{} + static_cast<std::int64_t>(g.adjacency[e]) : best_at;
+      }
+      const Mask reached = own[k] < kInfinity;
+      ambiguous[k] |= reached & (tie | (best == own[k]));
+      best_at = reached ? best_at : Mask{} + static_cast<std::int64_t>(kNoVertex);
+      for (std::size_t l = 0; l < kLanes; ++l)
+        pred[std::size_t{v} * kBlock + k * kLanes + l] = static_cast<VertexId>(best_at[l]);
+    }
+  }
+  std::uint32_t bits = 0;
+  for (std::size_t k = 0; k < kVectors; ++k)
+    for (std::size_t l = 0; l < kLanes; ++l)
+      if (ambiguous[k][l]) bits |= 1u << (k * kLanes + l);
+  return bits;
+}
+
