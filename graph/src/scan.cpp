@@ -4,6 +4,9 @@
 #include <avln/graph/scan.hpp>
 #include <cmath>
 
+#include "connectivity_file.hpp"
+#include "padded_text.hpp"
+
 namespace avln::graph {
 
 double r2r_edge_length(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -14,17 +17,6 @@ double r2r_edge_length(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 namespace {
-
-// A connectivity document read into flat arrays in viewpoint order, every value checked.
-struct ConnectivityFile {
-  std::vector<std::string> ids;
-  std::vector<std::uint8_t> included;
-  std::vector<Eigen::Vector3d> positions;  // pose[3], pose[7], pose[11]
-  std::vector<float> heights;
-  std::vector<std::uint8_t> unobstructed;   // n x n: row u is viewpoint u's `unobstructed`
-  std::vector<VertexId> open;               // the true entries of the rows, row by row, ascending
-  std::vector<std::uint32_t> open_offsets;  // row u's are open[open_offsets[u] .. open_offsets[u + 1])
-};
 
 // Error items are built only when an error is thrown.
 std::string viewpoint_item(const std::string& id) { return "viewpoint " + id; }
@@ -57,7 +49,7 @@ simdjson::dom::element field(simdjson::dom::object obj, std::string_view key, co
   return out;
 }
 
-ConnectivityFile read_connectivity(simdjson::dom::element root, const std::string& source) {
+ConnectivityFile read_dom(simdjson::dom::element root, const std::string& source) {
   auto entries = detail::array(root, source, "top level");
   const std::size_t n = entries.size();
   ConnectivityFile file;
@@ -114,12 +106,34 @@ ConnectivityFile read_connectivity(simdjson::dom::element root, const std::strin
   return file;
 }
 
+// The document in a buffer with simdjson's padding after it: `text` itself when its capacity leaves
+// room for it, else a copy in a buffer kept from call to call on this thread.
+simdjson::padded_string_view padded(std::string_view text, std::size_t capacity) {
+  if (capacity >= text.size() + simdjson::SIMDJSON_PADDING)
+    return simdjson::padded_string_view(text.data(), text.size(), capacity);
+  thread_local std::string copy;
+  copy.reserve(text.size() + simdjson::SIMDJSON_PADDING);
+  copy.assign(text);
+  return simdjson::padded_string_view(copy.data(), copy.size(), copy.capacity());
+}
+
 }  // namespace
 
+ConnectivityFile read_connectivity_dom(std::string_view json, const std::string& source) {
+  thread_local simdjson::dom::parser parser;  // kept from file to file: its buffers are reused
+  return read_dom(detail::parse_json(parser, json, source), source);
+}
+
 Scan Scan::parse(std::string_view json, std::string name, const std::string& source) {
-  // One parser per thread, kept from file to file: its buffers are reused rather than allocated anew.
-  thread_local simdjson::dom::parser parser;
-  ConnectivityFile file = read_connectivity(detail::parse_json(parser, json, source), source);
+  return parse_padded(json, 0, std::move(name), source);
+}
+
+Scan Scan::parse_padded(std::string_view json, std::size_t capacity, std::string name, const std::string& source) {
+  thread_local simdjson::ondemand::parser on_demand;  // kept from file to file: its buffers are reused
+  const simdjson::padded_string_view text = padded(json, capacity);
+  std::optional<ConnectivityFile> fast = read_connectivity_on_demand(on_demand, text);
+  if (!fast) fast = read_connectivity_dom(text, source);  // not the plain format, or not valid
+  ConnectivityFile& file = *fast;
   const std::size_t n = file.ids.size();
 
   Scan scan;
@@ -166,9 +180,8 @@ Scan Scan::load(const std::filesystem::path& file) {
   } else {
     name = file.stem().string();
   }
-  thread_local std::string text;  // reused from file to file on this thread, like the parser
-  read_text_file(file, text);
-  return parse(text, name, file.string());
+  const PaddedText text(file);
+  return parse_padded(text.view(), text.capacity(), std::move(name), file.string());
 }
 
 std::optional<VertexId> Scan::find(std::string_view viewpoint) const {

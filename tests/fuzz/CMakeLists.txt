@@ -52,6 +52,8 @@ function(avln_add_fuzzer name)
 endfunction()
 
 avln_add_fuzzer(connectivity avln::graph)
+target_include_directories(connectivity_fuzz PRIVATE ${AVLN_ROOT}/graph/src)  # the two readers
+target_link_libraries(connectivity_fuzz PRIVATE simdjson::simdjson)
 avln_add_fuzzer(r2r_dataset avln::graph)
 avln_add_fuzzer(routes avln::planners)
 avln_add_fuzzer(results avln::evaluation)

@@ -77,6 +77,9 @@ class Scan {
 
  private:
   Scan() = default;
+  // parse, from a buffer of `capacity` bytes (simdjson reads it without a copy when that leaves room
+  // for its padding).
+  static Scan parse_padded(std::string_view json, std::size_t capacity, std::string name, const std::string& source);
 
   // Hashes std::string and std::string_view alike, so that find() looks a view up without a copy.
   struct IdHash {
