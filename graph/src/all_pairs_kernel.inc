@@ -10,9 +10,19 @@ constexpr std::size_t kVectors = kBlock / kLanes;
 typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double)), aligned(sizeof(double))));
 typedef std::int64_t Mask __attribute__((vector_size(kLanes * sizeof(double)), aligned(sizeof(double))));
 
-AVLN_KERNEL_TARGET inline bool any(Mask m) {
+// Whether any lane of m is true: one sign-bit extraction on x86-64, a loop over the lanes elsewhere.
+// (A template, so that only the branch of this instance's vector size is compiled.)
+template <class M>
+AVLN_KERNEL_TARGET inline bool any(M m) {
+#if defined(__x86_64__)
+  if constexpr (sizeof(M) == 32) {
+    return _mm256_movemask_pd(reinterpret_cast<__m256d>(m)) != 0;
+  } else if constexpr (sizeof(M) == 16) {
+    return _mm_movemask_pd(reinterpret_cast<__m128d>(m)) != 0;
+  }
+#endif
   std::int64_t bits = 0;
-  for (std::size_t l = 0; l < kLanes; ++l) bits |= m[l];
+  for (std::size_t l = 0; l < sizeof(M) / sizeof(std::int64_t); ++l) bits |= m[l];
   return bits != 0;
 }
 

@@ -101,7 +101,8 @@ bool read_viewpoint(od::object object, ConnectivityFile& file, std::size_t& n) {
       }
     }
   }
-  if ((seen & (kId | kPose | kIncluded | kUnobstructed)) != (kId | kPose | kIncluded | kUnobstructed)) return false;
+  if ((seen & (kId | kPose | kIncluded | kUnobstructed)) != (kId | kPose | kIncluded | kUnobstructed))
+    return false;
   if ((seen & kVisible) != 0 && visible != n) return false;
   file.included.push_back(included ? 1 : 0);
   file.heights.push_back(height);
@@ -110,7 +111,8 @@ bool read_viewpoint(od::object object, ConnectivityFile& file, std::size_t& n) {
 
 }  // namespace
 
-std::optional<ConnectivityFile> read_connectivity_on_demand(od::parser& parser, simdjson::padded_string_view json) {
+std::optional<ConnectivityFile> read_connectivity_on_demand(od::parser& parser,
+                                                            simdjson::padded_string_view json) {
   od::document document;
   od::array entries;
   if (parser.iterate(json).get(document) || document.get_array().get(entries)) return std::nullopt;

@@ -13,7 +13,8 @@ namespace avln::graph {
 namespace {
 
 bool gzipped(const char* data, std::size_t size) {
-  return size >= 2 && static_cast<unsigned char>(data[0]) == 0x1f && static_cast<unsigned char>(data[1]) == 0x8b;
+  return size >= 2 && static_cast<unsigned char>(data[0]) == 0x1f &&
+         static_cast<unsigned char>(data[1]) == 0x8b;
 }
 
 }  // namespace
@@ -46,7 +47,8 @@ PaddedText::PaddedText(const std::filesystem::path& path) {
   const auto size = std::filesystem::file_size(path, ignored);
   if (!ignored) text.reserve(static_cast<std::size_t>(size) + simdjson::SIMDJSON_PADDING);
   read_text_file(path, text);
-  if (text.capacity() < text.size() + simdjson::SIMDJSON_PADDING) text.reserve(text.size() + simdjson::SIMDJSON_PADDING);
+  if (text.capacity() < text.size() + simdjson::SIMDJSON_PADDING)
+    text.reserve(text.size() + simdjson::SIMDJSON_PADDING);
   data_ = text.data();
   size_ = text.size();
   capacity_ = text.capacity();

@@ -128,7 +128,8 @@ Scan Scan::parse(std::string_view json, std::string name, const std::string& sou
   return parse_padded(json, 0, std::move(name), source);
 }
 
-Scan Scan::parse_padded(std::string_view json, std::size_t capacity, std::string name, const std::string& source) {
+Scan Scan::parse_padded(std::string_view json, std::size_t capacity, std::string name,
+                        const std::string& source) {
   thread_local simdjson::ondemand::parser on_demand;  // kept from file to file: its buffers are reused
   const simdjson::padded_string_view text = padded(json, capacity);
   std::optional<ConnectivityFile> fast = read_connectivity_on_demand(on_demand, text);

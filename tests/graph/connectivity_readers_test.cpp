@@ -56,9 +56,8 @@ TEST(ConnectivityReaders, OtherLayoutsGoToTheDomReaderAndGiveTheSameScan) {
   ASSERT_TRUE(fast.has_value());
   EXPECT_TRUE(avln::graph::same_values(*fast, expected));
   // An unknown field, and a repeated one (the DOM reader takes the first): not the plain format.
-  for (const std::string& variant :
-       {replaced("\"image_id\"", "\"comment\":[1,{\"x\":null}],\"image_id\""),
-        replaced("\"included\"", "\"included\":true,\"included\"")}) {
+  for (const std::string& variant : {replaced("\"image_id\"", "\"comment\":[1,{\"x\":null}],\"image_id\""),
+                                     replaced("\"included\"", "\"included\":true,\"included\"")}) {
     EXPECT_FALSE(on_demand(variant).has_value());
     EXPECT_TRUE(avln::graph::same_values(avln::graph::read_connectivity_dom(variant, "variant"), expected));
     const auto scan = avln::graph::Scan::parse(variant, "variant", "variant");
@@ -69,10 +68,11 @@ TEST(ConnectivityReaders, OtherLayoutsGoToTheDomReaderAndGiveTheSameScan) {
 TEST(ConnectivityReaders, BadDocumentsAreLeftToTheDomReadersError) {
   AVLN_REQUIRE_DATA();
   const std::string json = first_real_file();
-  for (const std::string& bad : {json.substr(0, json.size() / 2), json + "]", json + " x",
-                                 std::string("[{\"image_id\":\"a\",\"pose\":[1],\"included\":true,\"unobstructed\":[false]}]"),
-                                 std::string("[{\"image_id\":\"a\",\"pose\":[0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1],"
-                                             "\"included\":true,\"unobstructed\":[tru]}]")}) {
+  for (const std::string& bad :
+       {json.substr(0, json.size() / 2), json + "]", json + " x",
+        std::string("[{\"image_id\":\"a\",\"pose\":[1],\"included\":true,\"unobstructed\":[false]}]"),
+        std::string("[{\"image_id\":\"a\",\"pose\":[0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1],"
+                    "\"included\":true,\"unobstructed\":[tru]}]")}) {
     EXPECT_FALSE(on_demand(bad).has_value()) << bad.substr(0, 80);
     EXPECT_THROW(avln::graph::read_connectivity_dom(bad, "bad"), avln::graph::Error);
   }
