@@ -7,4 +7,4 @@ set(torch_free_sources src/back_translation.cpp src/instruction_encoder.cpp src/
 set_source_files_properties(${torch_free_sources} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 # With -DAVLN_SANITIZE_TORCH_UNITS=OFF a sanitizer build leaves the libtorch units uninstrumented, with
 # the plain build's flags (docs/sanitizers.md).
-avln_uninstrumented_torch_units(avln_policy TORCH_FREE ${torch_free_sources})
+avln_uninstrumented(avln_policy AVLN_SANITIZE_TORCH_UNITS INSTRUMENTED ${torch_free_sources})

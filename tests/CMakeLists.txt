@@ -7,9 +7,12 @@ get_filename_component(AVLN_DEFAULT_DATA "${PROJECT_SOURCE_DIR}/../shared/data" 
 
 add_library(avln_test_support STATIC support/test_data.cpp support/random_scan.cpp support/cli_runner.cpp)
 target_include_directories(avln_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# The build folder is private to the support units, so that the test units' command lines do not depend
+# on it (ccache then serves a sanitizer build's uninstrumented test units from the plain build).
 target_compile_definitions(avln_test_support PUBLIC AVLN_DEFAULT_DATA="${AVLN_DEFAULT_DATA}"
-                           AVLN_BINARY_DIR="${PROJECT_BINARY_DIR}" AVLN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                           AVLN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PRIVATE AVLN_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(avln_test_support PUBLIC avln::graph GTest::gtest rapidcheck_gtest fmt::fmt)
+avln_uninstrumented(avln_test_support AVLN_SANITIZE_TEST_UNITS)
 
 # avln_add_test_suite(<layer> <libs...>): one gtest executable per layer from tests/<layer>/*.cpp.
 # ENVIRONMENT <VAR=value...> after the libraries sets the tests' environment.
@@ -29,6 +32,11 @@ function(avln_add_test_suite layer)
   if(ARG_ENVIRONMENT)
     set_tests_properties(${layer} PROPERTIES ENVIRONMENT "${ARG_ENVIRONMENT}")
   endif()
+  # With -DAVLN_SANITIZE_TEST_UNITS=OFF the test units keep the plain build's flags (docs/sanitizers.md),
+  # except the two that ask the compiler whether a sanitizer is on.
+  avln_uninstrumented(${layer}_tests AVLN_SANITIZE_TEST_UNITS INSTRUMENTED
+                      ${CMAKE_CURRENT_SOURCE_DIR}/continuous/ompl_bridge_test.cpp
+                      ${CMAKE_CURRENT_SOURCE_DIR}/examples/input_limits_cli_test.cpp)
 endfunction()
 
 avln_add_test_suite(graph avln::synthetic)
@@ -78,7 +86,9 @@ if(TARGET examples_tests)
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
     set(avln_kill_preload "${avln_asan_runtime}:${avln_kill_preload}")
   endif()
-  target_compile_definitions(examples_tests PRIVATE AVLN_KILL_SHIM="${avln_kill_preload}")
+  # On its one unit only, so that the other units' command lines do not name the build folder.
+  set_property(SOURCE examples/kill_writers_cli_test.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+               AVLN_KILL_SHIM="${avln_kill_preload}")
   add_dependencies(examples_tests avln avln_kill_shim)
   if(TARGET avln::policy)
     target_compile_definitions(examples_tests PRIVATE AVLN_TEST_POLICY_COMMANDS)

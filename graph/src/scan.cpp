@@ -2,7 +2,9 @@
 #include <avln/detail/json.hpp>
 #include <avln/graph/io.hpp>
 #include <avln/graph/scan.hpp>
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 #include "connectivity_file.hpp"
 #include "padded_text.hpp"
@@ -17,6 +19,28 @@ double r2r_edge_length(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 namespace {
+
+// A 64-bit hash of an id, 8 bytes at a time (multiply and xor-shift), every byte mixed in.
+std::uint64_t id_hash(std::string_view id) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull ^ id.size();
+  auto mix = [&h](std::uint64_t word) {
+    h = (h ^ word) * 0xff51afd7ed558ccdull;
+    h ^= h >> 32;
+  };
+  std::size_t i = 0;
+  for (; i + 8 <= id.size(); i += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, id.data() + i, 8);
+    mix(word);
+  }
+  if (i < id.size()) {
+    std::uint64_t word = 0;
+    std::memcpy(&word, id.data() + i, id.size() - i);
+    mix(word);
+  }
+  h *= 0xc4ceb9fe1a85ec53ull;
+  return h ^ (h >> 29);
+}
 
 // Error items are built only when an error is thrown.
 std::string viewpoint_item(const std::string& id) { return "viewpoint " + id; }
@@ -139,11 +163,11 @@ Scan Scan::parse_padded(std::string_view json, std::size_t capacity, std::string
 
   Scan scan;
   scan.name_ = std::move(name);
-  scan.index_of_.reserve(n);
-  for (std::size_t v = 0; v < n; ++v)
-    if (!scan.index_of_.emplace(file.ids[v], static_cast<VertexId>(v)).second)
-      detail::fail(source, viewpoint_item(file.ids[v]), "duplicate viewpoint id");
   scan.ids_ = std::move(file.ids);
+  scan.id_slots_.assign(std::bit_ceil(2 * n + 1), 0);
+  for (std::size_t v = 0; v < n; ++v)
+    if (!scan.index_id(static_cast<VertexId>(v)))
+      detail::fail(source, viewpoint_item(scan.ids_[v]), "duplicate viewpoint id");
   scan.included_ = std::move(file.included);
   scan.positions_ = std::move(file.positions);
   scan.positions_f32_.resize(n);
@@ -186,9 +210,28 @@ Scan Scan::load(const std::filesystem::path& file) {
 }
 
 std::optional<VertexId> Scan::find(std::string_view viewpoint) const {
-  auto it = index_of_.find(viewpoint);
-  if (it == index_of_.end()) return std::nullopt;
-  return it->second;
+  const std::uint64_t hash = id_hash(viewpoint);
+  const std::size_t mask = id_slots_.size() - 1;
+  for (std::size_t i = hash & mask;; i = (i + 1) & mask) {
+    const std::uint64_t slot = id_slots_[i];
+    if (slot == 0) return std::nullopt;
+    const auto v = static_cast<VertexId>((slot & 0xffffffffu) - 1);
+    if (slot >> 32 == hash >> 32 && ids_[v] == viewpoint) return v;
+  }
+}
+
+bool Scan::index_id(VertexId v) {
+  const std::string_view id = ids_[v];
+  const std::uint64_t hash = id_hash(id);
+  const std::size_t mask = id_slots_.size() - 1;
+  for (std::size_t i = hash & mask;; i = (i + 1) & mask) {
+    std::uint64_t& slot = id_slots_[i];
+    if (slot == 0) {
+      slot = (hash >> 32) << 32 | (std::uint64_t{v} + 1);
+      return true;
+    }
+    if (slot >> 32 == hash >> 32 && ids_[(slot & 0xffffffffu) - 1] == id) return false;
+  }
 }
 
 VertexId Scan::index(std::string_view viewpoint) const {

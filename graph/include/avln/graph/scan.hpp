@@ -21,7 +21,6 @@
 #include <span>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 namespace avln::graph {
@@ -81,15 +80,15 @@ class Scan {
   // for its padding).
   static Scan parse_padded(std::string_view json, std::size_t capacity, std::string name, const std::string& source);
 
-  // Hashes std::string and std::string_view alike, so that find() looks a view up without a copy.
-  struct IdHash {
-    using is_transparent = void;
-    std::size_t operator()(std::string_view id) const noexcept { return std::hash<std::string_view>{}(id); }
-  };
+  // Inserts viewpoint v into id_slots_; false if its id is there already.
+  bool index_id(VertexId v);
 
   std::string name_;
   std::vector<std::string> ids_;
-  std::unordered_map<std::string, VertexId, IdHash, std::equal_to<>> index_of_;
+  // The index of ids_: open addressing with linear probing over a power-of-two table at most half
+  // full. A slot holds the id hash's upper 32 bits and the vertex + 1 (0: empty), so that a probe
+  // compares an id only when the hashes agree.
+  std::vector<std::uint64_t> id_slots_;
   std::vector<std::uint8_t> included_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<Eigen::Vector3f> positions_f32_;
