@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "dijkstra.hpp"
+#include "grid_scans.hpp"
 #include "random_scan.hpp"
 #include "test_data.hpp"
 
@@ -87,26 +88,11 @@ TEST(AllPairs, EveryKernelEqualsDijkstraOnEveryRealScan) {
   EXPECT_EQ(dijkstra_runs, 0u);
 }
 
-// Unit steps along the axes of a grid, vertex k at cell (k * 7) % (w * h): every two cells off the same
-// row and column are joined by several shortest paths of exactly equal sums, whose last steps come
-// from neighbours at equal distances, so that only the heap's order tells networkx's path.
-Scan tie_grid(int w, int h) {
-  const int n = w * h;
-  auto cell = [&](int k) { return (k * 7) % n; };
-  std::vector<double> positions;
-  for (int k = 0; k < n; ++k)
-    positions.insert(positions.end(), {double(cell(k) % w), double(cell(k) / w), 0.0});
-  std::vector<bool> edges(static_cast<std::size_t>(n * n), false);
-  for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b)
-      edges[static_cast<std::size_t>(a * n + b)] =
-          std::abs(cell(a) % w - cell(b) % w) + std::abs(cell(a) / w - cell(b) / w) == 1;
-  return Scan::parse(avln::test::connectivity_json(n, positions, edges, std::vector<bool>(n, false)), "grid",
-                     "grid");
-}
-
 TEST(AllPairs, TiedPathsAreSettledByDijkstraAndStillAgree) {
-  const Scan grid = tie_grid(8, 5);
+  // Along the axes only, every two cells off the same row and column are joined by several shortest
+  // paths of exactly equal sums whose last steps come from neighbours at equal distances: only the
+  // heap's order tells networkx's path.
+  const Scan grid = avln::test::grid_scan(9, 5, avln::test::GridSteps::axes);
   std::size_t dijkstra_runs = 0;
   EXPECT_EQ(kernel_differences(grid, &dijkstra_runs), 0u);
   EXPECT_GT(dijkstra_runs, 0u);  // the fallback is what this test exercises

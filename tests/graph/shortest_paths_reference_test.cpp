@@ -11,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "grid_scans.hpp"
 #include "random_scan.hpp"
 #include "synthetic_scans.hpp"
 #include "test_data.hpp"
@@ -86,26 +87,6 @@ void expect_reference_in_every_mode(const Scan& scan) {
   }
 }
 
-// A w x h grid of unit steps with both diagonals of every cell, so many paths have exactly equal
-// lengths; vertex k stands at cell (k * 17) % (w * h), so that index order is not the order in which
-// Dijkstra reaches the cells (w * h must be prime to 17).
-Scan tie_grid(int w, int h) {
-  const int n = w * h;
-  auto cell = [&](int k) { return (k * 17) % n; };
-  std::vector<double> positions;
-  for (int k = 0; k < n; ++k)
-    positions.insert(positions.end(), {double(cell(k) % w), double(cell(k) / w), 0.0});
-  std::vector<bool> edges(static_cast<std::size_t>(n * n), false);
-  for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b) {
-      const int dx = std::abs(cell(a) % w - cell(b) % w), dy = std::abs(cell(a) / w - cell(b) / w);
-      edges[static_cast<std::size_t>(a * n + b)] = a != b && dx <= 1 && dy <= 1;
-    }
-  std::vector<bool> excluded(static_cast<std::size_t>(n), false);
-  excluded[static_cast<std::size_t>(n / 2)] = true;
-  return Scan::parse(avln::test::connectivity_json(n, positions, edges, excluded), "grid", "grid");
-}
-
 TEST(ShortestPathsReference, EveryRealScanEqualsNetworkxTranscription) {
   AVLN_REQUIRE_DATA();
   const auto& scans = avln::test::real_scans();
@@ -122,7 +103,7 @@ TEST(ShortestPathsReference, SyntheticWorldEqualsNetworkxTranscription) {
 }
 
 TEST(ShortestPathsReference, GridOfEqualLengthPathsEqualsNetworkxTranscription) {
-  expect_reference_in_every_mode(tie_grid(9, 7));
+  expect_reference_in_every_mode(avln::test::grid_scan(9, 7, avln::test::GridSteps::with_diagonals));
 }
 
 }  // namespace
