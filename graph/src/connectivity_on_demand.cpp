@@ -24,10 +24,30 @@ std::optional<std::size_t> read_flags(od::value value, std::vector<std::uint8_t>
   return k;
 }
 
+// A finite number, as the DOM reader reads it: an integer token as a 64-bit integer converted to double
+// (so "-0" is +0, and an integer beyond 64 bits is refused), any other number as a double. The fuzz
+// target found each difference a plain get_double or get_number has from that.
 std::optional<double> finite_number(od::value value) {
-  od::number number;
-  if (value.get_number().get(number)) return std::nullopt;
-  const double out = number.as_double();
+  // More than 19 digits: simdjson's exact fast path does not apply, and its On-Demand slow path can
+  // round differently from the DOM parser's, so such a file is the DOM reader's.
+  const std::string_view token = value.raw_json_token();
+  std::size_t digits = 0;
+  for (const char c : token) digits += c >= '0' && c <= '9' ? 1 : 0;
+  if (digits > 19) return std::nullopt;
+  od::number_type type;
+  if (value.get_number_type().get(type)) return std::nullopt;
+  double out = 0;
+  if (type == od::number_type::floating_point_number) {
+    if (value.get_double().get(out)) return std::nullopt;
+  } else if (type == od::number_type::signed_integer) {
+    std::int64_t integer = 0;
+    if (value.get_int64().get(integer)) return std::nullopt;
+    out = static_cast<double>(integer);
+  } else {
+    std::uint64_t integer = 0;
+    if (value.get_uint64().get(integer)) return std::nullopt;
+    out = static_cast<double>(integer);
+  }
   if (!std::isfinite(out)) return std::nullopt;
   return out;
 }

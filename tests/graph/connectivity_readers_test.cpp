@@ -78,4 +78,28 @@ TEST(ConnectivityReaders, BadDocumentsAreLeftToTheDomReadersError) {
   }
 }
 
+// Each number form where a plain On-Demand getter would differ from the DOM reader (found by the fuzz
+// target): what the fast reader reads, the DOM reader reads to the same bits, and what the DOM reader
+// refuses, the fast one refuses too.
+TEST(ConnectivityReaders, NumbersAreReadAsTheDomReaderReadsThem) {
+  for (const std::string number :
+       {"-0", "-0.0", "0.1e1", "9007199254740993", "18446744073709551615", "1e-400", "1e308",
+        "-388888888888888888888888888.55265", "123456789012345678901234", "-9223372036854775809",
+        "18446744073709551616", "0.461489689566807288888888888888888888888888888888888888888888888888"}) {
+    const std::string json = "[{\"image_id\":\"a\",\"pose\":[0,0,0," + number +
+                             ",0,0,0,0,0,0,0,0,0,0,0,1],\"included\":true,\"unobstructed\":[false]}]";
+    const auto fast = on_demand(json);
+    try {
+      const ConnectivityFile slow = avln::graph::read_connectivity_dom(json, "number");
+      // The fast reader may leave a number to the DOM reader (more than 19 digits); what it reads, it
+      // reads the same.
+      if (fast) {
+        EXPECT_TRUE(avln::graph::same_values(*fast, slow)) << number;
+      }
+    } catch (const avln::graph::Error&) {
+      EXPECT_FALSE(fast.has_value()) << number << ": refused by the DOM reader, accepted by the fast one";
+    }
+  }
+}
+
 }  // namespace
