@@ -31,9 +31,11 @@ std::optional<double> finite_number(od::value value) {
   // More than 19 digits: simdjson's exact fast path does not apply, and its On-Demand slow path can
   // round differently from the DOM parser's, so such a file is the DOM reader's.
   const std::string_view token = value.raw_json_token();
-  std::size_t digits = 0;
-  for (const char c : token) digits += c >= '0' && c <= '9' ? 1 : 0;
-  if (digits > 19) return std::nullopt;
+  if (token.size() > 19) {  // (a token is at least as long as its digits: most need no count)
+    std::size_t digits = 0;
+    for (const char c : token) digits += c >= '0' && c <= '9' ? 1 : 0;
+    if (digits > 19) return std::nullopt;
+  }
   od::number_type type;
   if (value.get_number_type().get(type)) return std::nullopt;
   double out = 0;
