@@ -42,6 +42,17 @@ std::uint64_t id_hash(std::string_view id) {
   return h ^ (h >> 29);
 }
 
+// The slot of `id` in an id index (scan.hpp): the one that holds it, or the empty one where it would go.
+std::size_t probe_ids(const std::vector<std::uint64_t>& slots, const std::vector<std::string>& ids,
+                      std::string_view id) {
+  const std::uint64_t hash = id_hash(id);
+  const std::size_t mask = slots.size() - 1;
+  for (std::size_t i = hash & mask;; i = (i + 1) & mask) {
+    const std::uint64_t slot = slots[i];
+    if (slot == 0 || (slot >> 32 == hash >> 32 && ids[(slot & 0xffffffffu) - 1] == id)) return i;
+  }
+}
+
 // Error items are built only when an error is thrown.
 std::string viewpoint_item(const std::string& id) { return "viewpoint " + id; }
 
@@ -210,28 +221,16 @@ Scan Scan::load(const std::filesystem::path& file) {
 }
 
 std::optional<VertexId> Scan::find(std::string_view viewpoint) const {
-  const std::uint64_t hash = id_hash(viewpoint);
-  const std::size_t mask = id_slots_.size() - 1;
-  for (std::size_t i = hash & mask;; i = (i + 1) & mask) {
-    const std::uint64_t slot = id_slots_[i];
-    if (slot == 0) return std::nullopt;
-    const auto v = static_cast<VertexId>((slot & 0xffffffffu) - 1);
-    if (slot >> 32 == hash >> 32 && ids_[v] == viewpoint) return v;
-  }
+  const std::uint64_t slot = id_slots_[probe_ids(id_slots_, ids_, viewpoint)];
+  if (slot == 0) return std::nullopt;
+  return static_cast<VertexId>((slot & 0xffffffffu) - 1);
 }
 
 bool Scan::index_id(VertexId v) {
-  const std::string_view id = ids_[v];
-  const std::uint64_t hash = id_hash(id);
-  const std::size_t mask = id_slots_.size() - 1;
-  for (std::size_t i = hash & mask;; i = (i + 1) & mask) {
-    std::uint64_t& slot = id_slots_[i];
-    if (slot == 0) {
-      slot = (hash >> 32) << 32 | (std::uint64_t{v} + 1);
-      return true;
-    }
-    if (slot >> 32 == hash >> 32 && ids_[(slot & 0xffffffffu) - 1] == id) return false;
-  }
+  std::uint64_t& slot = id_slots_[probe_ids(id_slots_, ids_, ids_[v])];
+  if (slot != 0) return false;
+  slot = (id_hash(ids_[v]) >> 32) << 32 | (std::uint64_t{v} + 1);
+  return true;
 }
 
 VertexId Scan::index(std::string_view viewpoint) const {
