@@ -14,7 +14,7 @@
 namespace avln::graph {
 namespace {
 
-constexpr std::size_t kBlock = 8;  // sources per block
+constexpr std::size_t kBlock = 16;  // sources per block
 
 // The scan's adjacency, and the order the sweeps visit its nodes in: breadth-first, component after
 // component, so that a sweep walks the building outwards.
@@ -72,14 +72,22 @@ Kernel kernel(AllPairsKernel which) {
   return {portable::solve, portable::predecessors};
 }
 
-// next[v] for every v reached from `source`, from the predecessors: the vertex after the source on
-// the tree's path to v. Each vertex whose next hop is not known yet walks towards the source up to one
-// whose is, then the walk is unwound; `walk` has room for n vertices.
-void next_hops(VertexId source, const VertexId* pred, std::span<const VertexId> nodes, VertexId* next,
-               VertexId* walk) {
+// The row of next hops of `source` (n entries), from its predecessors: the vertex after the source on
+// the tree's path to v, kNoVertex where v is unreached. A vertex whose predecessor's next hop is known
+// takes it (or itself, as a child of the source); the others, few where `nodes` visits predecessors
+// first, walk towards the source up to a known one, and the walk is unwound. `walk` has room for n
+// vertices.
+void next_hops(VertexId source, const VertexId* pred, std::span<const VertexId> nodes, std::size_t n,
+               VertexId* next, VertexId* walk) {
+  std::fill(next, next + n, kNoVertex);
   next[source] = source;
   for (const VertexId v : nodes) {
-    if (next[v] != kNoVertex || pred[v] == kNoVertex) continue;
+    const VertexId p = pred[v];
+    if (p == kNoVertex) continue;  // the source, or unreached
+    if (next[p] != kNoVertex) {
+      next[v] = p == source ? v : next[p];
+      continue;
+    }
     std::size_t length = 0;
     VertexId x = v;
     for (; next[x] == kNoVertex; x = pred[x]) walk[length++] = x;
@@ -110,13 +118,16 @@ AllPairsKernel best_all_pairs_kernel() {
 std::size_t all_pairs(const Scan& scan, double* dist, VertexId* next, VertexId* pred, AllPairsKernel which) {
   const std::size_t n = scan.size();
   const bool trees = next != nullptr;
-  // Rows and columns of vertices without an edge stay as Dijkstra leaves them: unreached.
-  std::fill(dist, dist + n * n, kInfinity);
-  if (trees) {
-    std::fill(next, next + n * n, kNoVertex);
-    std::fill(pred, pred + n * n, kNoVertex);
-  }
   const SweepGraph graph(scan);
+  // The rows of vertices without an edge, which no block writes, are unreached everywhere (and their
+  // columns in the other rows, which the blocks write as such). Every other entry is written once.
+  for (VertexId s = 0; s < n; ++s) {
+    if (scan.is_node(s)) continue;
+    std::fill(dist + s * n, dist + (s + 1) * n, kInfinity);
+    if (!trees) continue;
+    std::fill(next + s * n, next + (s + 1) * n, kNoVertex);
+    std::fill(pred + s * n, pred + (s + 1) * n, kNoVertex);
+  }
   if (graph.order.empty()) return 0;
   const Kernel run = kernel(which);
   std::vector<double> block(n * kBlock);
@@ -144,7 +155,7 @@ std::size_t all_pairs(const Scan& scan, double* dist, VertexId* next, VertexId* 
         dijkstra.run(scan, sources[b], &dist[row], &next[row], &pred[row]);
         ++dijkstra_runs;
       } else {
-        next_hops(sources[b], &pred[row], graph.order, &next[row], walk.data());
+        next_hops(sources[b], &pred[row], graph.order, n, &next[row], walk.data());
       }
     }
   }

@@ -85,25 +85,35 @@ AVLN_KERNEL_TARGET void solve(const SweepGraph& g, const VertexId* sources, doub
 // smallest dist(u). Returns the lanes (bit b) where that does not decide it, because two such
 // neighbours have equal distances or one has dist(u) == dist(v): there the heap's push order does.
 AVLN_KERNEL_TARGET std::uint32_t predecessors(const SweepGraph& g, const double* dist, VertexId* pred) {
+  const Mask none = Mask{} + static_cast<std::int64_t>(kNoVertex);
   Mask ambiguous[kVectors] = {};
   for (VertexId v = 0; v < g.n; ++v) {
     const Lanes* own = lanes(dist, v);
+    Lanes best[kVectors];  // the smallest distance of a neighbour on a shortest path
+    Mask best_at[kVectors], tie[kVectors];
     for (std::size_t k = 0; k < kVectors; ++k) {
-      Lanes best = Lanes{} + kInfinity;  // the smallest distance of a neighbour on a shortest path
-      Mask best_at = Mask{} + static_cast<std::int64_t>(kNoVertex), tie{};
-      for (std::uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) {
-        const Lanes there = lanes(dist, g.adjacency[e])[k];
-        const Mask on_path = there + g.lengths[e] == own[k];
-        const Mask closer = on_path & (there < best);
-        tie = (tie & ~closer) | (on_path & (there == best));
-        best = closer ? there : best;
-        best_at = closer ? Mask{} + static_cast<std::int64_t>(g.adjacency[e]) : best_at;
+      best[k] = Lanes{} + kInfinity;
+      best_at[k] = none;
+      tie[k] = Mask{};
+    }
+    for (std::uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) {
+      const Lanes* there = lanes(dist, g.adjacency[e]);
+      const double w = g.lengths[e];
+      const Mask at = Mask{} + static_cast<std::int64_t>(g.adjacency[e]);
+      for (std::size_t k = 0; k < kVectors; ++k) {
+        const Mask on_path = there[k] + w == own[k];
+        const Mask closer = on_path & (there[k] < best[k]);
+        tie[k] = (tie[k] & ~closer) | (on_path & (there[k] == best[k]));
+        best[k] = closer ? there[k] : best[k];
+        best_at[k] = closer ? at : best_at[k];
       }
+    }
+    for (std::size_t k = 0; k < kVectors; ++k) {
       const Mask reached = own[k] < kInfinity;
-      ambiguous[k] |= reached & (tie | (best == own[k]));
-      best_at = reached ? best_at : Mask{} + static_cast<std::int64_t>(kNoVertex);
+      ambiguous[k] |= reached & (tie[k] | (best[k] == own[k]));
+      best_at[k] = reached ? best_at[k] : none;
       for (std::size_t l = 0; l < kLanes; ++l)
-        pred[std::size_t{v} * kBlock + k * kLanes + l] = static_cast<VertexId>(best_at[l]);
+        pred[std::size_t{v} * kBlock + k * kLanes + l] = static_cast<VertexId>(best_at[k][l]);
     }
   }
   std::uint32_t bits = 0;
@@ -112,4 +122,3 @@ AVLN_KERNEL_TARGET std::uint32_t predecessors(const SweepGraph& g, const double*
       if (ambiguous[k][l]) bits |= 1u << (k * kLanes + l);
   return bits;
 }
-

@@ -7,7 +7,7 @@
 // tie order. Unreachable pairs, and any pair involving an isolated viewpoint, have distance +infinity
 // and next hop kNoVertex.
 // Cost: `Distances::all` (the default) computes every row in the constructor, with vectorized
-// relaxation sweeps over blocks of 8 sources (the same bits as a Dijkstra run per source; see
+// relaxation sweeps over blocks of 16 sources (the same bits as a Dijkstra run per source; see
 // docs/conventions.md); the shortest-path trees behind next_hop, predecessor and path are computed on
 // the first call of one of them, or with the distances in the constructor under
 // `Distances::all_and_trees`. Consumers such as the evaluator, which read the rows of a few sources
