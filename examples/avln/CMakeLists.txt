@@ -13,9 +13,11 @@ install(TARGETS avln RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TARGET avln::policy)
   add_executable(avln-learn learn_main.cpp learned_commands.cpp train_command.cpp run_command.cpp demo_command.cpp
-                          data_parallel_options.cpp
-                          speaker_command.cpp)
+                          data_parallel_options.cpp speaker_command.cpp thread_options.cpp single_thread_blas.cpp)
   target_compile_options(avln-learn PRIVATE ${AVLN_WARNINGS})
+  # Its own sgemm_ (single_thread_blas.hpp) in the dynamic symbol table, so that libtorch's calls reach it.
+  target_link_options(avln-learn PRIVATE "LINKER:--dynamic-list=${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols.list")
+  target_link_libraries(avln-learn PRIVATE ${CMAKE_DL_LIBS})
   target_link_libraries(avln-learn PRIVATE ${avln_libraries} avln::policy)
   target_compile_definitions(avln-learn PRIVATE AVLN_WITH_POLICY)
   target_compile_definitions(avln PRIVATE AVLN_WITH_LEARN_EXECUTABLE)

@@ -30,6 +30,7 @@ struct TrainCliOptions {
   double lr = 3e-4;
   long long val_every = 200;
   int threads = 1;
+  bool reproducible_threads = false;  // --reproducible-threads (thread_options.hpp)
   int hidden = 256, embedding = 128;
   std::size_t min_count = 5, object_min_count = 5;
   bool quiet = false;                 // no progress, no summary lines
@@ -49,6 +50,7 @@ struct RunCliOptions {
   std::string checkpoint, data, episodes, out;
   std::size_t batch = 64;
   int threads = 1;
+  bool reproducible_threads = false;  // --reproducible-threads (thread_options.hpp)
   int max_steps = 35;
   std::string variant = "auto";  // or "mp" / "envdrop": the evaluation id rules of the summary
   bool overwrite = false;        // replace existing --out / --stats files

@@ -18,7 +18,6 @@
 #include <avln/policy/error.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/observation_spec.hpp>
-#include <avln/policy/runtime.hpp>
 #include <avln/policy/speaker_route_scorer.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>
@@ -31,6 +30,7 @@
 #include "learned_commands.hpp"
 #include "output_path.hpp"
 #include "shard.hpp"
+#include "thread_options.hpp"
 
 namespace avln::cli {
 namespace {
@@ -242,7 +242,7 @@ std::optional<evaluation::Summary> run_checkpoint(const RunCliOptions& o) {
   refuse_existing_output(o.stats, o.overwrite, "--stats");
   refuse_existing_output(o.candidates_out, o.overwrite, "--candidates-out");
   refuse_existing_output(o.alpha_out, o.overwrite, "--alpha-out");
-  policy::configure_process_runtime(o.threads);
+  configure_threads(o.threads, o.reproducible_threads);
   const bool active_checkpoint = policy::checkpoint_kind(o.checkpoint) == "active";
   // Checked before anything is run or written.
   const auto beam = beam_options(o, active_checkpoint);
@@ -347,7 +347,7 @@ void add_run_command(CLI::App& app) {
                   "together); not with --stats")
       ->type_name("I/N");
   cmd->add_option("--batch", o->batch, "episodes per lock-step batch")->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
+  add_thread_options(cmd, &o->threads, &o->reproducible_threads);
   cmd->add_option("--max-steps", o->max_steps, "moves per episode");
   cmd->add_option("--variant", o->variant,
                   "evaluation id rules for the summary: auto (mp when every path has 3 instructions, else "

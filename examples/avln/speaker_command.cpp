@@ -8,7 +8,6 @@
 #include <avln/graph/progress.hpp>
 #include <avln/policy/error.hpp>
 #include <avln/policy/observation_spec.hpp>
-#include <avln/policy/runtime.hpp>
 #include <avln/policy/speaker_trainer.hpp>
 #include <avln/policy/training_run.hpp>
 #include <cmath>
@@ -20,6 +19,7 @@
 #include "data_parallel_options.hpp"
 #include "learned_commands.hpp"
 #include "output_path.hpp"
+#include "thread_options.hpp"
 #include "training_data.hpp"
 
 namespace avln::cli {
@@ -34,6 +34,7 @@ struct SpeakerCliOptions {
   double lr = policy::SpeakerTrainOptions{}.learning_rate;
   long long val_every = 500;
   int threads = 1;
+  bool reproducible_threads = false;
   int hidden = 256, embedding = 128;
   double dropout = 0.5, feature_dropout = 0.3;
   std::size_t min_count = 5, object_min_count = 5;
@@ -45,7 +46,7 @@ void train_speaker(const SpeakerCliOptions& o) {
   if (launch_local_ranks(o.parallel)) return;
   const auto group = join_group(o.parallel);
   const bool quiet = o.quiet || !o.parallel.reports();
-  policy::configure_process_runtime(o.threads);
+  configure_threads(o.threads, o.reproducible_threads);
   const std::filesystem::path data = o.data;
   TrainingData d(data, o.train, o.val, "auto");
   std::vector<const graph::Dataset*> sources;
@@ -122,10 +123,11 @@ struct BleuCliOptions {
   std::string checkpoint, data, episodes;
   bool json = false;
   int threads = 1;
+  bool reproducible_threads = false;
 };
 
 void speaker_bleu(const BleuCliOptions& o) {
-  policy::configure_process_runtime(o.threads);
+  configure_threads(o.threads, o.reproducible_threads);
   const auto dataset = graph::Dataset::load(o.episodes);
   auto m = load_speaker(o.checkpoint, o.data, dataset.scans());
   dataset.validate(m.scans);
@@ -158,6 +160,7 @@ struct SpeakCliOptions {
   int max_length = 0;
   std::size_t batch = 64;
   int threads = 1;
+  bool reproducible_threads = false;
   bool allow_any_path = false, overwrite = false, quiet = false;
 };
 
@@ -183,7 +186,7 @@ void speak(const SpeakCliOptions& o) {
   if (o.count < 1) throw policy::Error("", "--count", std::to_string(o.count) + ": must be at least 1");
   if (o.count > 1 && !o.sample)
     throw policy::Error("", "--count", "several instructions per route need --sample");
-  policy::configure_process_runtime(o.threads);
+  configure_threads(o.threads, o.reproducible_threads);
   const auto routes = graph::Dataset::load(o.routes);
   auto m = load_speaker(o.checkpoint, o.data, routes.scans());
   routes.validate(m.scans);
@@ -238,7 +241,7 @@ void add_train_speaker_command(CLI::App& train) {
   s->add_option("--seed", o->seed, "seed of parameters, data order and dropout");
   s->add_option("--lr", o->lr, "Adam learning rate (default 1e-3)");
   s->add_option("--val-every", o->val_every, "iterations between validations")->check(CLI::PositiveNumber);
-  s->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
+  add_thread_options(s, &o->threads, &o->reproducible_threads);
   s->add_option("--hidden", o->hidden, "hidden size (even)");
   s->add_option("--embedding", o->embedding, "word embedding size");
   s->add_option("--dropout", o->dropout, "dropout")->check(CLI::Range(0.0, 0.99));
@@ -263,7 +266,7 @@ void add_speaker_commands(CLI::App& app) {
   bleu->add_option("--episodes", b->episodes, "R2R-format file (its instructions are the references)")
       ->required();
   bleu->add_flag("--json", b->json, "print JSON");
-  bleu->add_option("--threads", b->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
+  add_thread_options(bleu, &b->threads, &b->reproducible_threads);
   bleu->callback([b] { speaker_bleu(*b); });
 
   auto o = std::make_shared<SpeakCliOptions>();
@@ -278,7 +281,7 @@ void add_speaker_commands(CLI::App& app) {
   s->add_option("--max-length", o->max_length, "words per instruction at most (default: the speaker's)")
       ->check(CLI::NonNegativeNumber);
   s->add_option("--batch", o->batch, "routes per batch")->check(CLI::PositiveNumber);
-  s->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
+  add_thread_options(s, &o->threads, &o->reproducible_threads);
   s->add_flag("--allow-any-path", o->allow_any_path, "accept routes that are not shortest paths");
   s->add_flag("--overwrite", o->overwrite, "replace an existing --out");
   s->add_flag("--quiet", o->quiet, "no progress and no summary");

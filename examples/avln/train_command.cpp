@@ -11,7 +11,6 @@
 #include <avln/policy/error.hpp>
 #include <avln/policy/instruction_encoder.hpp>
 #include <avln/policy/observation_spec.hpp>
-#include <avln/policy/runtime.hpp>
 #include <avln/policy/trainer.hpp>
 #include <avln/policy/training_run.hpp>
 #include <cstdio>
@@ -23,6 +22,7 @@
 #include "commands.hpp"
 #include "follower_jobs.hpp"
 #include "learned_commands.hpp"
+#include "thread_options.hpp"
 #include "training_data.hpp"
 
 static_assert(avln::cli::TrainCliOptions{}.lr == avln::policy::kDefaultLearningRate,
@@ -74,6 +74,7 @@ struct ActiveCliOptions {
   double lr = policy::kDefaultLearningRate;
   long long val_every = 200;
   int threads = 1;
+  bool reproducible_threads = false;
   std::string explorer = "paper";
   int knowledge = -1;  // -1: the follower's hidden size
   std::string exploration_imitation = "teacher-path";
@@ -185,7 +186,7 @@ void train_follower(const TrainCliOptions& o) {
   if (launch_local_ranks(o.parallel)) return;
   const auto group = join_group(o.parallel);
   const bool quiet = o.quiet || !o.parallel.reports();
-  policy::configure_process_runtime(o.threads);
+  configure_threads(o.threads, o.reproducible_threads);
   std::optional<policy::Speaker> speaker;
   if (!o.augment_speaker.empty()) speaker = policy::Speaker::load(o.augment_speaker);
   const std::filesystem::path data = o.data;
@@ -278,7 +279,7 @@ void train_active(const ActiveCliOptions& o) {
   if (launch_local_ranks(o.parallel)) return;
   const auto group = join_group(o.parallel);
   const bool quiet = o.quiet || !o.parallel.reports();
-  policy::configure_process_runtime(o.threads);
+  configure_threads(o.threads, o.reproducible_threads);
   const std::filesystem::path data = o.data;
   // Load once to read the config, then with the encoder of the stored vocabulary.
   const auto config = policy::Follower::load(o.follower, {}).config();
@@ -394,7 +395,7 @@ void add_active_command(CLI::App& train) {
       ->check(CLI::IsMember({"paper", "envdrop"}));
   a->add_option("--lr", o->lr, "Adam learning rate (default 3e-4, policy::kDefaultLearningRate)");
   a->add_option("--val-every", o->val_every, "iterations between validations")->check(CLI::PositiveNumber);
-  a->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
+  add_thread_options(a, &o->threads, &o->reproducible_threads);
   a->add_option(
        "--explorer", o->explorer,
        "paper (knowledge LSTM, the default) | released (a second decoder from the follower's, and an MLP)")
@@ -459,7 +460,7 @@ void add_train_command(CLI::App& app) {
   f->add_option("--reward", o->reward, "paper | envdrop")->check(CLI::IsMember({"paper", "envdrop"}));
   f->add_option("--lr", o->lr, "Adam learning rate (default 3e-4, policy::kDefaultLearningRate)");
   f->add_option("--val-every", o->val_every, "iterations between validations")->check(CLI::PositiveNumber);
-  f->add_option("--threads", o->threads, "libtorch CPU threads")->check(CLI::PositiveNumber);
+  add_thread_options(f, &o->threads, &o->reproducible_threads);
   f->add_option("--hidden", o->hidden, "decoder hidden size (even)");
   f->add_option("--embedding", o->embedding, "word embedding size");
   f->add_option("--min-count", o->min_count, "instruction vocabulary cut-off");

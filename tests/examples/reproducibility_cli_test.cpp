@@ -1,13 +1,14 @@
 // Same seed, same bytes: every command that draws randomness, run twice (synth, baseline random,
 // routes sample, train follower, speaker and active, speak --sample, demo); and every command with a
 // --threads option (train follower, speaker and active, speak, speaker bleu, run) on 1 and 2 threads.
-// Across threads the bytes are the same at the sizes of these tests only: OpenBLAS's threaded matrix
-// products (above 262,144 multiply-adds) round differently from its single-threaded ones
-// (docs/conventions.md 10.2).
+// Across threads plain --threads gives the same bytes at the sizes of these tests only: OpenBLAS's
+// threaded matrix products (above 262,144 multiply-adds) round differently from its single-threaded
+// ones; --reproducible-threads gives them at any size (docs/conventions.md 10.2).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <avln/graph/io.hpp>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 
@@ -202,6 +203,61 @@ TEST(Reproducibility, OneOrTwoThreadsGiveTheSameBytesAtTheTestSizes) {
        {"follower/checkpoint.pt", "follower/best.pt", "speaker/checkpoint.pt", "speaker/best.pt",
         "active/steps-1/checkpoint.pt", "active/steps-1/best.pt", "spoken.json", "greedy.json", "bleu.json"})
     EXPECT_TRUE(bytes(dir / "1" / file) == bytes(dir / "2" / file)) << file;
+}
+
+// Above the test sizes, --reproducible-threads on 2 threads gives the bytes of 1 thread: a follower of
+// hidden 256 (its decoder's gate products, 1,024 x 4 x 256, are above OpenBLAS's one-thread limit)
+// trained and run, a speaker of hidden 256 trained, and the active agent trained from that follower.
+// Whether plain --threads 2 differs is printed, not asserted: it depends on the BLAS.
+TEST(Reproducibility, ReproducibleThreadsGiveTheBytesOfOneThreadAtHidden256) {
+  const auto dir = temp_dir("repro_threads_256");
+  const auto w = small_world();
+  const auto one = dir / "1";
+  const auto on_threads = [](std::vector<std::string> args, const char* threads, bool reproducible) {
+    args.insert(args.end(), {"--threads", threads});
+    if (args.front() == "train") args.push_back("--quiet");
+    if (reproducible) args.push_back("--reproducible-threads");
+    return args;
+  };
+  const auto follower = [](const fs::path& at) {
+    return with_option(with_option(small_follower_args(at / "follower", "5"), "--hidden", "256"), "--iters",
+                       "3");
+  };
+  const auto speaker = [](const fs::path& at) {
+    return with_option(small_speaker_args(at / "speaker", "3", "3"), "--hidden", "256");
+  };
+  const auto active = [&](const fs::path& at) {
+    return with_option(small_active_args(at / "active", "1", one / "follower" / "best.pt"), "--iters", "2");
+  };
+  const auto inference = [&](const fs::path& at) {
+    return std::vector<std::string>{"run",
+                                    "--checkpoint",
+                                    (one / "follower" / "best.pt").string(),
+                                    "--data",
+                                    w.string(),
+                                    "--episodes",
+                                    (w / "R2R" / "R2R_val_unseen.json").string(),
+                                    "--out",
+                                    (at / "run.json").string(),
+                                    "--batch",
+                                    "8"};
+  };
+  const std::vector<std::pair<std::string, bool>> setups{{"1", false}, {"2", true}, {"2", false}};
+  for (const auto& [threads, reproducible] : setups) {
+    const auto at = dir / (threads + (reproducible ? "-reproducible" : ""));
+    for (const auto& args : {follower(at), speaker(at), active(at), inference(at)}) {
+      const auto r = run_cli(on_threads(args, threads.c_str(), reproducible));
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+  }
+  const auto two = dir / "2-reproducible";
+  for (const char* file :
+       {"follower/checkpoint.pt", "follower/best.pt", "follower/best.json", "speaker/checkpoint.pt",
+        "speaker/best.pt", "active/steps-1/checkpoint.pt", "active/steps-1/best.pt", "run.json"})
+    EXPECT_TRUE(bytes(one / file) == bytes(two / file)) << file;
+  for (const char* file : {"follower/checkpoint.pt", "speaker/checkpoint.pt", "active/steps-1/checkpoint.pt"})
+    std::printf("plain --threads 2 at hidden 256: %s %s the 1-thread one\n", file,
+                bytes(one / file) == bytes(dir / "2" / file) ? "equals" : "differs from");
 }
 
 // The demo twice: the same world, results and follower (run.json names its own folder and the log
