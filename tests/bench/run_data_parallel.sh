@@ -12,12 +12,7 @@ iters=${3:-120}
 here=$(cd "$(dirname "$0")" && pwd)
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-echo "machine: $(getconf _NPROCESSORS_ONLN) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
-median_rate() {  # the median it_per_s of a log's report lines after the first
-  python3 -c 'import json, statistics, sys
-rates = [json.loads(l)["it_per_s"] for l in open(sys.argv[1])][1:]
-print(f"{statistics.median(rates):.3g}")' "$1"
-}
+source "$(dirname "$0")/training_log.sh"
 for batch in 16 64; do
   for setup in "1 1" "1 2" "2 1"; do
     read -r nproc threads <<<"$setup"

@@ -10,12 +10,7 @@ build=${2:-build}
 iters=${3:-60}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-echo "machine: $(getconf _NPROCESSORS_ONLN) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
-median_rate() {  # the median it_per_s of a log's report lines after the first
-  python3 -c 'import json, statistics, sys
-rates = [json.loads(l)["it_per_s"] for l in open(sys.argv[1])][1:]
-print(f"{statistics.median(rates):.3g}")' "$1"
-}
+source "$(dirname "$0")/training_log.sh"
 for hidden in 256 512; do
   for setup in "1" "2" "2 --reproducible-threads"; do
     read -r threads flag <<<"$setup"
